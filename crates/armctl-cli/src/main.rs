@@ -1,0 +1,2 @@
+//! The armctl command-line tool (being built).
+fn main() {}

@@ -1,0 +1,187 @@
+//! The controller trait and what flows through it each sample.
+
+use armctl_trajectory::{CartesianSample, JointSample};
+use nalgebra::DVector;
+use std::fmt;
+
+/// What a command means physically.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Actuation {
+    /// Joint torques / forces (N m, N).
+    Torque,
+    /// Motor armature voltages (V).
+    Voltage,
+}
+
+/// Which part of a [`Reference`] a controller reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReferenceKind {
+    /// Joint-space reference only.
+    Joint,
+    /// Cartesian tip reference only.
+    Cartesian,
+}
+
+/// What the controller is told about the plant at a sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Measurement {
+    /// Sample time (s).
+    pub t: f64,
+    /// Measured joint positions (encoders).
+    pub q: DVector<f64>,
+    /// Measured joint velocities (tachometers).
+    pub qd: DVector<f64>,
+}
+
+impl Measurement {
+    /// Zeros for `n` joints.
+    pub fn zeros(n: usize) -> Self {
+        Measurement {
+            t: 0.0,
+            q: DVector::zeros(n),
+            qd: DVector::zeros(n),
+        }
+    }
+}
+
+/// The reference at a sample. The runner fills what it has; a controller
+/// reads the part its [`Controller::reference_kind`] names.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reference {
+    /// Joint-space reference (e.g. a Cartesian path converted by IK).
+    pub joint: Option<JointSample>,
+    /// Cartesian tip reference.
+    pub cartesian: Option<CartesianSample>,
+}
+
+/// Why a controller could not be built or could not step.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum ControlError {
+    /// A gain or setting is out of its valid range.
+    InvalidParameter {
+        /// Parameter name.
+        name: String,
+        /// Why it is invalid.
+        reason: String,
+    },
+    /// Vector or model dimensions disagree.
+    DimensionMismatch {
+        /// What was being sized.
+        what: String,
+        /// Expected length.
+        expected: usize,
+        /// Actual length.
+        got: usize,
+    },
+    /// The reference lacks the part this controller needs.
+    MissingReference {
+        /// The part that is missing.
+        needed: ReferenceKind,
+    },
+    /// The step would have produced a non-finite command.
+    NonFiniteCommand {
+        /// Sample time.
+        t: f64,
+        /// Joint index.
+        joint: usize,
+    },
+    /// Any other failure, with a message.
+    Other(String),
+}
+
+impl fmt::Display for ControlError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ControlError::InvalidParameter { name, reason } => {
+                write!(f, "invalid parameter `{name}`: {reason}")
+            }
+            ControlError::DimensionMismatch { what, expected, got } => {
+                write!(f, "{what}: expected length {expected}, got {got}")
+            }
+            ControlError::MissingReference { needed } => write!(f, "reference lacks its {needed:?} part"),
+            ControlError::NonFiniteCommand { t, joint } => {
+                write!(f, "non-finite command for joint {joint} at t = {t} s")
+            }
+            ControlError::Other(msg) => f.write_str(msg),
+        }
+    }
+}
+
+impl std::error::Error for ControlError {}
+
+/// A digital controller sampled every [`Controller::period`] seconds.
+///
+/// The runner calls [`Controller::step`] once per sample, applies the
+/// command through the plant's actuators (which may saturate it), and then
+/// reports the input actually applied through [`Controller::applied`]. Both
+/// must allocate nothing.
+pub trait Controller {
+    /// Short name for logs and reports.
+    fn name(&self) -> &str;
+    /// Number of joints it commands.
+    fn dof(&self) -> usize;
+    /// Sample period T (s).
+    fn period(&self) -> f64;
+    /// The reference part it consumes.
+    fn reference_kind(&self) -> ReferenceKind;
+    /// What its command means.
+    fn output_kind(&self) -> Actuation;
+    /// Back to the initial internal state (estimates, memories).
+    fn reset(&mut self);
+    /// Computes the command for this sample into `command` (length `dof()`).
+    fn step(
+        &mut self,
+        measurement: &Measurement,
+        reference: &Reference,
+        command: &mut [f64],
+    ) -> Result<(), ControlError>;
+    /// The input the actuators really applied after saturation (adaptive
+    /// controllers regress on it). Default: ignored.
+    fn applied(&mut self, _applied: &[f64]) {}
+    /// Names of the internal parameters exposed to the log (not per sample).
+    fn parameter_names(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// Current internal parameters (e.g. estimates) into `out`, same order as
+    /// `parameter_names()`. Default: nothing.
+    fn parameters(&self, _out: &mut [f64]) {}
+}
+
+impl<C: Controller + ?Sized> Controller for Box<C> {
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+    fn dof(&self) -> usize {
+        (**self).dof()
+    }
+    fn period(&self) -> f64 {
+        (**self).period()
+    }
+    fn reference_kind(&self) -> ReferenceKind {
+        (**self).reference_kind()
+    }
+    fn output_kind(&self) -> Actuation {
+        (**self).output_kind()
+    }
+    fn reset(&mut self) {
+        (**self).reset()
+    }
+    fn step(
+        &mut self,
+        measurement: &Measurement,
+        reference: &Reference,
+        command: &mut [f64],
+    ) -> Result<(), ControlError> {
+        (**self).step(measurement, reference, command)
+    }
+    fn applied(&mut self, applied: &[f64]) {
+        (**self).applied(applied)
+    }
+    fn parameter_names(&self) -> Vec<String> {
+        (**self).parameter_names()
+    }
+    fn parameters(&self, out: &mut [f64]) {
+        (**self).parameters(out)
+    }
+}

@@ -1,0 +1,1 @@
+//! armctl-estimation (being built).

@@ -1,0 +1,1 @@
+//! armctl-sim (being built).
