@@ -1,0 +1,8 @@
+//! `armctl run` (being built).
+
+use crate::CliError;
+
+/// Runs the subcommand.
+pub fn main(_args: &[String]) -> Result<(), CliError> {
+    Err(CliError::failed("`run` is not built yet"))
+}
