@@ -1,0 +1,184 @@
+//! Drawing a validated [`Figure`] with plotters, onto SVG or PNG backends.
+
+use crate::decimate::keep_indices;
+use crate::{Figure, LineStyle, Panel, PlotError, PALETTE};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::OnceLock;
+
+/// DejaVu Sans (Bitstream Vera licence, see `assets/README.md`).
+static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+/// Registered under plotters' `sans-serif` family, so SVG text also names a
+/// family every viewer has.
+const FAMILY: &str = "sans-serif";
+
+fn ensure_font() -> Result<(), PlotError> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED
+        .get_or_init(|| plotters::style::register_font(FAMILY, FontStyle::Normal, FONT_BYTES).is_ok());
+    if ok {
+        Ok(())
+    } else {
+        Err(PlotError::Font)
+    }
+}
+
+pub(crate) fn svg_string(fig: &Figure) -> Result<String, PlotError> {
+    ensure_font()?;
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, fig.pixel_size()).into_drawing_area();
+        draw(fig, &root)?;
+        root.present().map_err(render_error)?;
+    }
+    Ok(out)
+}
+
+pub(crate) fn png_file(fig: &Figure, path: &Path) -> Result<(), PlotError> {
+    ensure_font()?;
+    let root = BitMapBackend::new(path, fig.pixel_size()).into_drawing_area();
+    draw(fig, &root)?;
+    // Encoding and writing happen here; failures are the file's.
+    root.present().map_err(|e| PlotError::Io {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
+}
+
+fn render_error<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> PlotError {
+    PlotError::Render {
+        message: e.to_string(),
+    }
+}
+
+/// Shared x range of all panels, padded when degenerate.
+fn x_range(fig: &Figure) -> (f64, f64) {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for s in fig.panels.iter().flat_map(|p| &p.series) {
+        for &x in &s.x {
+            lo = lo.min(x);
+            hi = hi.max(x);
+        }
+    }
+    if hi > lo {
+        (lo, hi)
+    } else {
+        let pad = if lo != 0.0 { 0.05 * lo.abs() } else { 0.5 };
+        (lo - pad, hi + pad)
+    }
+}
+
+/// Y range of a panel with a 5 % margin (multiplicative on a log axis).
+fn y_range(panel: &Panel) -> (f64, f64) {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for s in &panel.series {
+        for &y in &s.y {
+            lo = lo.min(y);
+            hi = hi.max(y);
+        }
+    }
+    if panel.log_y {
+        if hi > lo {
+            let f = (hi / lo).powf(0.05);
+            (lo / f, hi * f)
+        } else {
+            (lo / 2.0, hi * 2.0)
+        }
+    } else if hi > lo {
+        let pad = 0.05 * (hi - lo);
+        (lo - pad, hi + pad)
+    } else {
+        let pad = if lo != 0.0 { 0.1 * lo.abs() } else { 1.0 };
+        (lo - pad, hi + pad)
+    }
+}
+
+/// Configures the mesh and draws every series and the legend of one panel.
+/// A macro because the linear and log charts have different coordinate types.
+macro_rules! draw_panel {
+    ($chart:ident, $fig:expr, $panel:expr, $last:expr) => {{
+        let x_desc = if $last { $fig.x_label.as_str() } else { "" };
+        $chart
+            .configure_mesh()
+            .x_desc(x_desc)
+            .y_desc($panel.y_label.as_str())
+            .label_style((FAMILY, 14))
+            .axis_desc_style((FAMILY, 16))
+            .light_line_style(RGBColor(238, 238, 238))
+            .bold_line_style(RGBColor(215, 215, 215))
+            .x_labels(10)
+            .y_labels(8)
+            .draw()
+            .map_err(render_error)?;
+        let mut any_named = false;
+        for (k, s) in $panel.series.iter().enumerate() {
+            let c = s.color.unwrap_or(PALETTE[k % PALETTE.len()]);
+            let style = RGBColor(c.0, c.1, c.2).stroke_width(2);
+            let keep = keep_indices(&s.y, $fig.max_points_per_series);
+            let points = keep.iter().map(|&i| (s.x[i], s.y[i]));
+            let anno = match s.style {
+                LineStyle::Solid => $chart.draw_series(LineSeries::new(points, style)),
+                LineStyle::Dashed => $chart.draw_series(DashedLineSeries::new(points, 9, 6, style)),
+            }
+            .map_err(render_error)?;
+            if !s.name.is_empty() {
+                any_named = true;
+                let gap_end = if s.style == LineStyle::Dashed { 13 } else { 8 };
+                anno.label(s.name.as_str()).legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new(vec![(0, 0), (8, 0)], style)
+                        + PathElement::new(vec![(gap_end, 0), (22, 0)], style)
+                });
+            }
+        }
+        if any_named {
+            $chart
+                .configure_series_labels()
+                .label_font((FAMILY, 14))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK.mix(0.4))
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
+                .map_err(render_error)?;
+        }
+    }};
+}
+
+fn draw<DB: DrawingBackend>(fig: &Figure, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+    root.fill(&WHITE).map_err(render_error)?;
+    let body = root
+        .margin(8, 0, 0, 0)
+        .titled(&fig.title, (FAMILY, 24))
+        .map_err(render_error)?;
+    let areas = body.split_evenly((fig.panels.len(), 1));
+    let (x0, x1) = x_range(fig);
+    let n = fig.panels.len();
+    for (i, (panel, area)) in fig.panels.iter().zip(areas.iter()).enumerate() {
+        let last = i + 1 == n;
+        let (y0, y1) = y_range(panel);
+        let mut builder = ChartBuilder::on(area);
+        builder
+            .margin_left(10)
+            .margin_right(25)
+            .margin_top(6)
+            .margin_bottom(4)
+            .x_label_area_size(if last { 48 } else { 26 })
+            .y_label_area_size(86);
+        if !panel.title.is_empty() {
+            builder.caption(&panel.title, (FAMILY, 17));
+        }
+        if panel.log_y {
+            let mut chart = builder
+                .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
+                .map_err(render_error)?;
+            draw_panel!(chart, fig, panel, last);
+        } else {
+            let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(render_error)?;
+            draw_panel!(chart, fig, panel, last);
+        }
+    }
+    Ok(())
+}
