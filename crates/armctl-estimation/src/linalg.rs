@@ -1,0 +1,214 @@
+//! Small dense kernels shared by the estimators: UDUᵀ factorisation (the
+//! positive-definiteness check of P(0) and the initial factors of the UD
+//! form), input checks and the scalar "plan" of one forgetting step that the
+//! covariance and UD forms share so they implement the same update.
+
+use nalgebra::allocator::Allocator;
+use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector};
+
+use crate::error::EstimationError;
+use crate::guards::Forgetting;
+
+/// |x| without relying on std float methods (keeps `no_std` builds free of
+/// libm).
+#[inline]
+pub(crate) fn abs(x: f64) -> f64 {
+    if x < 0.0 {
+        -x
+    } else {
+        x
+    }
+}
+
+/// Index of the first non-finite entry.
+#[inline]
+pub(crate) fn first_non_finite(x: &[f64]) -> Option<usize> {
+    x.iter().position(|v| !v.is_finite())
+}
+
+/// Check that `p` is finite and symmetric (to a relative 1e-12), then
+/// symmetrise it exactly.
+pub(crate) fn check_symmetric<D: Dim>(p: &mut OMatrix<f64, D, D>) -> Result<(), EstimationError>
+where
+    DefaultAllocator: Allocator<D, D>,
+{
+    let n = p.nrows();
+    for i in 0..n {
+        for j in 0..n {
+            let v = p[(i, j)];
+            if !v.is_finite() {
+                return Err(EstimationError::InvalidSetting {
+                    what: "initial covariance entry",
+                    value: v,
+                });
+            }
+        }
+    }
+    for i in 0..n {
+        for j in (i + 1)..n {
+            let (a, b) = (p[(i, j)], p[(j, i)]);
+            let asym = abs(a - b);
+            let size = abs(a).max(abs(b));
+            if asym > 1e-12 * size {
+                return Err(EstimationError::NotSymmetric {
+                    row: i,
+                    col: j,
+                    asymmetry: asym,
+                });
+            }
+            let m = 0.5 * (a + b);
+            p[(i, j)] = m;
+            p[(j, i)] = m;
+        }
+    }
+    Ok(())
+}
+
+/// Factor a symmetric `p = U diag(d) Uᵀ` with `U` unit upper triangular
+/// (Bierman 1977, the factorisation the UD filter propagates). Fails with
+/// the first pivot that is not strictly positive, so it doubles as the
+/// positive-definiteness test. Only the upper triangle of `p` is read.
+pub(crate) fn udu_factor<D: Dim>(
+    p: &OMatrix<f64, D, D>,
+    u: &mut OMatrix<f64, D, D>,
+    d: &mut OVector<f64, D>,
+) -> Result<(), EstimationError>
+where
+    DefaultAllocator: Allocator<D, D> + Allocator<D>,
+{
+    let n = p.nrows();
+    u.fill(0.0);
+    for j in (0..n).rev() {
+        let mut dj = p[(j, j)];
+        for k in (j + 1)..n {
+            dj -= d[k] * u[(j, k)] * u[(j, k)];
+        }
+        // Relative pivot test: a pivot that is positive only by rounding is
+        // not positive definite in any useful sense.
+        if !(dj > 1e-14 * abs(p[(j, j)])) || !dj.is_finite() {
+            return Err(EstimationError::NotPositiveDefinite { index: j, value: dj });
+        }
+        d[j] = dj;
+        u[(j, j)] = 1.0;
+        for i in 0..j {
+            let mut s = p[(i, j)];
+            for k in (j + 1)..n {
+                s -= d[k] * u[(i, k)] * u[(j, k)];
+            }
+            u[(i, j)] = s / dj;
+        }
+    }
+    Ok(())
+}
+
+/// The scalar part of one forgetting step, shared by the covariance and UD
+/// forms. With g = P(k−1)φ and r = φᵀP(k−1)φ the new covariance is
+///
+/// P(k) = scale · (P(k−1) − g gᵀ / (alpha0 + r)) + extra · g gᵀ
+///      = scale · P(k−1) − coef · g gᵀ,
+///
+/// and the gain of Koivo–Guo (11) is P(k)φ = kscale · g.
+#[derive(Debug, Clone, Copy)]
+#[allow(dead_code)] // alpha0/extra are read by the UD form
+pub(crate) struct Plan {
+    pub alpha0: f64,
+    pub scale: f64,
+    pub extra: f64,
+    pub coef: f64,
+    pub kscale: f64,
+    pub mu_eff: f64,
+    pub ceiling_active: bool,
+}
+
+/// Below this, φᵀPφ is treated as "no excitation" by directional forgetting.
+const NO_EXCITATION: f64 = 1e-300;
+
+/// Plan one step. `trace` = tr P(k−1), `gg` = gᵀg. Returns `None` if the
+/// inputs show a broken covariance (r < 0 or non-finite).
+pub(crate) fn plan(
+    forgetting: Forgetting,
+    mu: f64,
+    ceiling: f64,
+    r: f64,
+    trace: f64,
+    gg: f64,
+) -> Option<Plan> {
+    if !(r >= 0.0) || !r.is_finite() || !gg.is_finite() || !trace.is_finite() {
+        return None;
+    }
+    match forgetting {
+        Forgetting::Exponential => {
+            // Koivo–Guo (12): P(k) = [P − g gᵀ/(μ + r)] / μ.
+            let den = mu + r;
+            let tr_minus = trace - gg / den;
+            let mut mu_eff = mu;
+            let mut ceiling_active = false;
+            if tr_minus > ceiling * mu {
+                mu_eff = (tr_minus / ceiling).min(1.0);
+                ceiling_active = true;
+            }
+            let scale = 1.0 / mu_eff;
+            Some(Plan {
+                alpha0: mu,
+                scale,
+                extra: 0.0,
+                coef: scale / den,
+                // P(k)φ = (g − g r/den)/μ_eff = g μ / (den μ_eff)
+                kscale: mu / (den * mu_eff),
+                mu_eff,
+                ceiling_active,
+            })
+        }
+        Forgetting::Directional => {
+            if r <= NO_EXCITATION {
+                // Nothing to learn and nothing to forget along φ ≈ 0.
+                return Some(Plan {
+                    alpha0: 1.0,
+                    scale: 1.0,
+                    extra: 0.0,
+                    coef: 0.0,
+                    kscale: 1.0 / (mu + r),
+                    mu_eff: mu,
+                    ceiling_active: false,
+                });
+            }
+            // R(k) = R(k−1) + ε φφᵀ with ε = 1 − (1 − μ)/r, so by
+            // Sherman–Morrison P(k) = P − ε g gᵀ/(1 + ε r), 1 + ε r = μ + r.
+            let den = mu + r;
+            let eps = 1.0 - (1.0 - mu) / r;
+            let coef = eps / den;
+            if trace - coef * gg > ceiling {
+                // No room to forget: plain μ = 1 measurement update.
+                let den1 = 1.0 + r;
+                return Some(Plan {
+                    alpha0: 1.0,
+                    scale: 1.0,
+                    extra: 0.0,
+                    coef: 1.0 / den1,
+                    kscale: 1.0 / den1,
+                    mu_eff: 1.0,
+                    ceiling_active: true,
+                });
+            }
+            Some(Plan {
+                alpha0: 1.0,
+                scale: 1.0,
+                // 1/(1+r) − ε/(μ+r) = (1−μ) / (r (1+r) (μ+r)) ≥ 0
+                extra: (1.0 - mu) / (r * (1.0 + r) * den),
+                coef,
+                kscale: 1.0 / den,
+                mu_eff: mu,
+                ceiling_active: false,
+            })
+        }
+    }
+}
+
+/// Validate a forgetting factor: 0 < μ ≤ 1.
+pub(crate) fn check_mu(mu: f64) -> Result<(), EstimationError> {
+    if mu > 0.0 && mu <= 1.0 {
+        Ok(())
+    } else {
+        Err(EstimationError::ForgettingFactorOutOfRange { mu })
+    }
+}
