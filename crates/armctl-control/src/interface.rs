@@ -88,6 +88,53 @@ pub enum ControlError {
     },
     /// Any other failure, with a message.
     Other(String),
+    /// The controller's model rejected a state (wrong length, non-finite
+    /// entry, unknown frame); the dynamics error is rendered into `message`
+    /// so no dependency type leaks through this one.
+    Model {
+        /// Sample time (NaN at construction).
+        t: f64,
+        /// What the dynamics kernel reported.
+        message: String,
+    },
+    /// A Cartesian controller was given a model without any frame to use as
+    /// its tip, or a tip frame id out of range.
+    MissingTipFrame {
+        /// Frame id asked for (None = the model has no frames at all).
+        frame: Option<usize>,
+    },
+    /// A full-pose controller received a Cartesian reference without an
+    /// orientation.
+    MissingOrientation {
+        /// Sample time.
+        t: f64,
+    },
+    /// A control law hit a division by (numerically) zero, e.g. Koivo–Guo
+    /// (24) with b̂⁰ = ε = 0 on the paper's literal start.
+    DegenerateLaw {
+        /// Sample time.
+        t: f64,
+        /// Joint index.
+        joint: usize,
+        /// Which quantity vanished.
+        what: &'static str,
+    },
+    /// A measurement entry is NaN or infinite.
+    NonFiniteMeasurement {
+        /// Sample time.
+        t: f64,
+        /// Joint index.
+        joint: usize,
+    },
+    /// The online estimator rejected an update (rendered message).
+    Estimation {
+        /// Sample time.
+        t: f64,
+        /// Joint (SISO) or group (MIMO) index.
+        index: usize,
+        /// What the estimator reported.
+        message: String,
+    },
 }
 
 impl fmt::Display for ControlError {
@@ -104,6 +151,28 @@ impl fmt::Display for ControlError {
                 write!(f, "non-finite command for joint {joint} at t = {t} s")
             }
             ControlError::Other(msg) => f.write_str(msg),
+            ControlError::Model { t, message } => write!(f, "model error at t = {t} s: {message}"),
+            ControlError::MissingTipFrame { frame: Some(id) } => {
+                write!(f, "tip frame {id} does not exist in the controller's model")
+            }
+            ControlError::MissingTipFrame { frame: None } => {
+                f.write_str("a Cartesian controller needs a tip frame, but the model has none")
+            }
+            ControlError::MissingOrientation { t } => {
+                write!(
+                    f,
+                    "full-pose controller got a Cartesian reference without orientation at t = {t} s"
+                )
+            }
+            ControlError::DegenerateLaw { t, joint, what } => {
+                write!(f, "control law degenerate for joint {joint} at t = {t} s: {what}")
+            }
+            ControlError::NonFiniteMeasurement { t, joint } => {
+                write!(f, "non-finite measurement for joint {joint} at t = {t} s")
+            }
+            ControlError::Estimation { t, index, message } => {
+                write!(f, "estimator {index} failed at t = {t} s: {message}")
+            }
         }
     }
 }

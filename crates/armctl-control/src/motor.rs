@@ -1,0 +1,318 @@
+//! Permanent-magnet DC motor drives: the parameters both the plant (forward
+//! model, in `armctl-sim`) and the controllers (inverse model) use, and the
+//! adapter that lets a torque controller drive a voltage plant.
+//!
+//! # The drive model (shared contract with `armctl-sim`)
+//!
+//! Per joint, with gear ratio `G` (motor turns per joint turn), joint
+//! position `q`, velocity `q̇`, acceleration `q̈`, armature inductance
+//! neglected (electrical time constant ≪ sample period):
+//!
+//! ```text
+//! ω_m  = G q̇                                   motor speed (rad/s)
+//! i    = (V − Ke ω_m) / R                       armature current (A)
+//! τ_m  = Kt i                                   motor torque (N m)
+//! τ_fm = Bm ω_m + τ_c(ω_m)                      motor-side friction (N m)
+//! τ_c(ω) = Tc⁺ if ω > 0, Tc⁻ if ω < 0, 0 at ω = 0   (Tc⁺ ≥ 0, Tc⁻ ≤ 0, as RTB)
+//! τ    = G (τ_m − τ_fm − Jm G q̈)                torque delivered to the link
+//! ```
+//!
+//! so the link dynamics become `M(q) q̈ + C q̇ + g = τ`, i.e.
+//! `(M + G² Jm) q̈ + C q̇ + g + G² Bm q̇ + G τ_c(G q̇) = G Kt (V − Ke G q̇) / R`.
+//! The inverse (what [`MotorParameters::voltage_for_torque`] computes) is
+//!
+//! ```text
+//! V = R / (Kt G) · [τ + G² Jm q̈ + G² Bm q̇ + G τ_c(G q̇)] + Ke G q̇
+//! ```
+//!
+//! Rotor inertia and friction terms in the inverse are optional
+//! ([`InverseMotorTerms`]): a controller rarely knows q̈, so by default it
+//! uses the reference acceleration when one is given, else zero.
+
+use crate::interface::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
+use crate::util;
+
+/// One joint's DC motor and gearbox (SI units; motor-side friction and
+/// inertia, as in Corke's Robotics Toolbox `Jm`, `B`, `Tc`, `G`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotorParameters {
+    /// Torque constant Kt (N m / A), > 0.
+    pub torque_constant: f64,
+    /// Back-EMF constant Ke (V s / rad), ≥ 0 (equal to Kt in SI for an ideal motor).
+    pub back_emf: f64,
+    /// Armature resistance R (Ω), > 0.
+    pub resistance: f64,
+    /// Gear ratio G (motor turns per joint turn), finite and non-zero; its sign maps motor to joint direction.
+    pub gear_ratio: f64,
+    /// Rotor inertia Jm (kg m², motor side), ≥ 0.
+    pub rotor_inertia: f64,
+    /// Viscous friction Bm (N m s / rad, motor side), ≥ 0.
+    pub viscous: f64,
+    /// Coulomb friction (N m, motor side) for positive motion (Tc⁺ ≥ 0) and negative motion (Tc⁻ ≤ 0).
+    pub coulomb: (f64, f64),
+}
+
+impl MotorParameters {
+    /// Checks every field; `joint` names the joint in the error.
+    pub fn validate(&self, joint: usize) -> Result<(), ControlError> {
+        let n = |f: &str| format!("motor[{joint}].{f}");
+        util::positive(&n("torque_constant"), self.torque_constant)?;
+        util::non_negative(&n("back_emf"), self.back_emf)?;
+        util::positive(&n("resistance"), self.resistance)?;
+        if !self.gear_ratio.is_finite() || self.gear_ratio == 0.0 {
+            return Err(ControlError::InvalidParameter {
+                name: n("gear_ratio"),
+                reason: format!("must be finite and non-zero, got {}", self.gear_ratio),
+            });
+        }
+        util::non_negative(&n("rotor_inertia"), self.rotor_inertia)?;
+        util::non_negative(&n("viscous"), self.viscous)?;
+        util::non_negative(&n("coulomb.0"), self.coulomb.0)?;
+        util::non_negative(&n("coulomb.1 (negated)"), -self.coulomb.1)?;
+        Ok(())
+    }
+
+    /// Motor-side Coulomb torque τ_c(ω_m).
+    pub fn coulomb_torque(&self, motor_speed: f64) -> f64 {
+        if motor_speed > 0.0 {
+            self.coulomb.0
+        } else if motor_speed < 0.0 {
+            self.coulomb.1
+        } else {
+            0.0
+        }
+    }
+
+    /// Forward model: torque delivered to the link for armature voltage
+    /// `voltage` at joint velocity `qd` and acceleration `qdd` (module docs).
+    pub fn joint_torque(&self, voltage: f64, qd: f64, qdd: f64) -> f64 {
+        let g = self.gear_ratio;
+        let wm = g * qd;
+        let current = (voltage - self.back_emf * wm) / self.resistance;
+        let tau_m = self.torque_constant * current;
+        let friction = self.viscous * wm + self.coulomb_torque(wm);
+        g * (tau_m - friction - self.rotor_inertia * g * qdd)
+    }
+
+    /// Inverse model: the voltage that delivers joint torque `tau` at joint
+    /// velocity `qd` and acceleration `qdd` (module docs), with the
+    /// optional terms chosen by `terms`.
+    pub fn voltage_for_torque(&self, tau: f64, qd: f64, qdd: f64, terms: InverseMotorTerms) -> f64 {
+        let g = self.gear_ratio;
+        let wm = g * qd;
+        let mut motor_torque = tau / g;
+        if terms.rotor_inertia {
+            motor_torque += self.rotor_inertia * g * qdd;
+        }
+        if terms.friction {
+            motor_torque += self.viscous * wm + self.coulomb_torque(wm);
+        }
+        self.resistance / self.torque_constant * motor_torque + self.back_emf * wm
+    }
+}
+
+/// Which optional terms the inverse motor model compensates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct InverseMotorTerms {
+    /// Add `G² Jm q̈` (q̈ from the joint reference, zero when absent).
+    pub rotor_inertia: bool,
+    /// Add the viscous and Coulomb motor friction.
+    pub friction: bool,
+}
+
+impl Default for InverseMotorTerms {
+    /// Both on: the plant's drive model inverted as far as the controller can.
+    fn default() -> Self {
+        InverseMotorTerms {
+            rotor_inertia: true,
+            friction: true,
+        }
+    }
+}
+
+/// Wraps a torque controller so that it drives a voltage plant through the
+/// inverse DC-motor model, optionally clamping to ±`voltage_limit`.
+#[derive(Debug, Clone)]
+pub struct VoltageAdapter<C> {
+    inner: C,
+    motors: Vec<MotorParameters>,
+    terms: InverseMotorTerms,
+    voltage_limit: f64,
+    torque: Vec<f64>,
+    last_qd: Vec<f64>,
+    name: String,
+}
+
+impl<C: Controller> VoltageAdapter<C> {
+    /// Wraps `inner` (which must output torques) with one motor per joint.
+    /// `voltage_limit` is the amplifier limit (V, > 0; `f64::INFINITY` = none).
+    pub fn new(
+        inner: C,
+        motors: Vec<MotorParameters>,
+        terms: InverseMotorTerms,
+        voltage_limit: f64,
+    ) -> Result<Self, ControlError> {
+        if inner.output_kind() != Actuation::Torque {
+            return Err(ControlError::InvalidParameter {
+                name: "inner".to_string(),
+                reason: "the voltage adapter wraps a torque controller".to_string(),
+            });
+        }
+        let n = inner.dof();
+        if motors.len() != n {
+            return Err(ControlError::DimensionMismatch {
+                what: "motors".to_string(),
+                expected: n,
+                got: motors.len(),
+            });
+        }
+        for (j, m) in motors.iter().enumerate() {
+            m.validate(j)?;
+        }
+        if voltage_limit.is_nan() || voltage_limit <= 0.0 {
+            return Err(ControlError::InvalidParameter {
+                name: "voltage_limit".to_string(),
+                reason: format!("must be positive (or infinite), got {voltage_limit}"),
+            });
+        }
+        let name = format!("{}+motor", inner.name());
+        Ok(VoltageAdapter {
+            inner,
+            motors,
+            terms,
+            voltage_limit,
+            torque: vec![0.0; n],
+            last_qd: vec![0.0; n],
+            name,
+        })
+    }
+
+    /// The wrapped torque controller.
+    pub fn inner(&self) -> &C {
+        &self.inner
+    }
+
+    /// The torque the wrapped controller asked for at the last step.
+    pub fn last_torque(&self) -> &[f64] {
+        &self.torque
+    }
+}
+
+impl<C: Controller> Controller for VoltageAdapter<C> {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn dof(&self) -> usize {
+        self.inner.dof()
+    }
+    fn period(&self) -> f64 {
+        self.inner.period()
+    }
+    fn reference_kind(&self) -> ReferenceKind {
+        self.inner.reference_kind()
+    }
+    fn output_kind(&self) -> Actuation {
+        Actuation::Voltage
+    }
+    fn reset(&mut self) {
+        self.inner.reset();
+        self.torque.iter_mut().for_each(|v| *v = 0.0);
+        self.last_qd.iter_mut().for_each(|v| *v = 0.0);
+    }
+    fn step(
+        &mut self,
+        measurement: &Measurement,
+        reference: &Reference,
+        command: &mut [f64],
+    ) -> Result<(), ControlError> {
+        let n = self.dof();
+        util::check_command(command, n)?;
+        util::check_measurement(measurement, n)?;
+        self.inner.step(measurement, reference, &mut self.torque)?;
+        for j in 0..n {
+            let qd = measurement.qd[j];
+            let qdd = match &reference.joint {
+                Some(s) if s.qdd.len() == n => s.qdd[j],
+                _ => 0.0,
+            };
+            let v = self.motors[j].voltage_for_torque(self.torque[j], qd, qdd, self.terms);
+            command[j] = v.clamp(-self.voltage_limit, self.voltage_limit);
+            self.last_qd[j] = qd;
+        }
+        util::check_finite_command(measurement.t, command)
+    }
+    fn applied(&mut self, applied: &[f64]) {
+        // Tell the inner controller the torque the applied voltage delivers
+        // at the last measured speed (q̈ unknown: rotor inertia omitted).
+        let n = self.dof().min(applied.len());
+        for j in 0..n {
+            self.torque[j] = self.motors[j].joint_torque(applied[j], self.last_qd[j], 0.0);
+        }
+        self.inner.applied(&self.torque[..n]);
+    }
+    fn parameter_names(&self) -> Vec<String> {
+        self.inner.parameter_names()
+    }
+    fn parameters(&self, out: &mut [f64]) {
+        self.inner.parameters(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn motor() -> MotorParameters {
+        MotorParameters {
+            torque_constant: 0.228,
+            back_emf: 0.228,
+            resistance: 1.6,
+            gear_ratio: 62.6111,
+            rotor_inertia: 2.0e-4,
+            viscous: 1.48e-3,
+            coulomb: (0.395, -0.435),
+        }
+    }
+
+    #[test]
+    fn inverse_then_forward_is_identity() {
+        let m = motor();
+        for &(tau, qd, qdd) in &[
+            (10.0, 0.3, 1.0),
+            (-4.0, -0.2, 0.5),
+            (0.0, 0.0, 0.0),
+            (55.0, 1.2, -3.0),
+        ] {
+            let v = m.voltage_for_torque(tau, qd, qdd, InverseMotorTerms::default());
+            let back = m.joint_torque(v, qd, qdd);
+            assert!(
+                (back - tau).abs() < 1e-9 * (1.0 + tau.abs()),
+                "{tau} -> {v} -> {back}"
+            );
+        }
+    }
+
+    #[test]
+    fn stall_voltage_matches_hand_computation() {
+        let m = motor();
+        // At rest, no inertia term: V = R τ / (Kt G).
+        let v = m.voltage_for_torque(10.0, 0.0, 0.0, InverseMotorTerms::default());
+        assert!((v - 1.6 * 10.0 / (0.228 * 62.6111)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn invalid_motor_is_rejected() {
+        let mut m = motor();
+        m.resistance = -1.0;
+        assert!(matches!(
+            m.validate(2),
+            Err(ControlError::InvalidParameter { .. })
+        ));
+        let mut m = motor();
+        m.gear_ratio = 0.0;
+        assert!(m.validate(0).is_err());
+        let mut m = motor();
+        m.coulomb = (0.1, 0.2);
+        assert!(m.validate(0).is_err());
+    }
+}

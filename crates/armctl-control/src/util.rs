@@ -1,0 +1,196 @@
+//! Shared checks and small allocation-free dense kernels used by every
+//! controller (gain validation, measurement checks, an in-place Cholesky).
+
+use crate::interface::{ControlError, Measurement};
+use armctl_dynamics::{DynamicsError, FrameId, Model};
+use nalgebra::DMatrix;
+
+/// A gain that must be finite and ≥ 0.
+pub(crate) fn non_negative(name: &str, value: f64) -> Result<f64, ControlError> {
+    if !value.is_finite() || value < 0.0 {
+        return Err(ControlError::InvalidParameter {
+            name: name.to_string(),
+            reason: format!("must be finite and non-negative, got {value}"),
+        });
+    }
+    Ok(value)
+}
+
+/// A gain that must be finite and > 0.
+pub(crate) fn positive(name: &str, value: f64) -> Result<f64, ControlError> {
+    if !value.is_finite() || value <= 0.0 {
+        return Err(ControlError::InvalidParameter {
+            name: name.to_string(),
+            reason: format!("must be finite and positive, got {value}"),
+        });
+    }
+    Ok(value)
+}
+
+/// Per-joint gains: length `n`, each finite and ≥ 0.
+pub(crate) fn joint_gains(name: &str, values: &[f64], n: usize) -> Result<Vec<f64>, ControlError> {
+    if values.len() != n {
+        return Err(ControlError::DimensionMismatch {
+            what: name.to_string(),
+            expected: n,
+            got: values.len(),
+        });
+    }
+    for (i, &v) in values.iter().enumerate() {
+        non_negative(&format!("{name}[{i}]"), v)?;
+    }
+    Ok(values.to_vec())
+}
+
+/// The sample period: finite and > 0.
+pub(crate) fn period(value: f64) -> Result<f64, ControlError> {
+    positive("period", value)
+}
+
+/// Two models that must have the same number of joints.
+pub(crate) fn same_dof(what: &str, expected: usize, model: &Model) -> Result<(), ControlError> {
+    if model.nv() != expected {
+        return Err(ControlError::DimensionMismatch {
+            what: what.to_string(),
+            expected,
+            got: model.nv(),
+        });
+    }
+    Ok(())
+}
+
+/// Resolves the tip frame of a Cartesian controller: the given id, or the
+/// model's default tip; a model without frames is an error.
+pub(crate) fn resolve_tip(model: &Model, tip: Option<FrameId>) -> Result<FrameId, ControlError> {
+    let frames = model.frames().len();
+    if frames == 0 {
+        return Err(ControlError::MissingTipFrame { frame: None });
+    }
+    let id = tip.unwrap_or_else(|| model.tip());
+    if id >= frames {
+        return Err(ControlError::MissingTipFrame { frame: Some(id) });
+    }
+    Ok(id)
+}
+
+/// Lengths and finiteness of a measurement.
+pub(crate) fn check_measurement(m: &Measurement, n: usize) -> Result<(), ControlError> {
+    if m.q.len() != n {
+        return Err(ControlError::DimensionMismatch {
+            what: "measurement.q".to_string(),
+            expected: n,
+            got: m.q.len(),
+        });
+    }
+    if m.qd.len() != n {
+        return Err(ControlError::DimensionMismatch {
+            what: "measurement.qd".to_string(),
+            expected: n,
+            got: m.qd.len(),
+        });
+    }
+    for j in 0..n {
+        if !m.q[j].is_finite() || !m.qd[j].is_finite() {
+            return Err(ControlError::NonFiniteMeasurement { t: m.t, joint: j });
+        }
+    }
+    Ok(())
+}
+
+/// Length of the command buffer.
+pub(crate) fn check_command(command: &[f64], n: usize) -> Result<(), ControlError> {
+    if command.len() != n {
+        return Err(ControlError::DimensionMismatch {
+            what: "command".to_string(),
+            expected: n,
+            got: command.len(),
+        });
+    }
+    Ok(())
+}
+
+/// Every entry finite, else a typed error naming the first bad joint.
+pub(crate) fn check_finite_command(t: f64, command: &[f64]) -> Result<(), ControlError> {
+    match command.iter().position(|v| !v.is_finite()) {
+        Some(joint) => Err(ControlError::NonFiniteCommand { t, joint }),
+        None => Ok(()),
+    }
+}
+
+/// Renders a dynamics error (no dependency type leaks through ours).
+pub(crate) fn model_error(t: f64) -> impl Fn(DynamicsError) -> ControlError {
+    move |e| ControlError::Model {
+        t,
+        message: e.to_string(),
+    }
+}
+
+/// In-place lower Cholesky factor of the leading `n×n` block of `a`
+/// (upper triangle left untouched). Returns false when the block is not
+/// numerically positive definite. Allocation-free.
+pub(crate) fn cholesky_in_place(a: &mut DMatrix<f64>, n: usize) -> bool {
+    for j in 0..n {
+        let mut d = a[(j, j)];
+        for k in 0..j {
+            d -= a[(j, k)] * a[(j, k)];
+        }
+        if d.is_nan() || d <= 0.0 || d.is_infinite() {
+            return false;
+        }
+        let d = d.sqrt();
+        a[(j, j)] = d;
+        for i in (j + 1)..n {
+            let mut s = a[(i, j)];
+            for k in 0..j {
+                s -= a[(i, k)] * a[(j, k)];
+            }
+            a[(i, j)] = s / d;
+        }
+    }
+    true
+}
+
+/// Solves `L Lᵀ x = b` in place with the factor from [`cholesky_in_place`].
+pub(crate) fn cholesky_solve(l: &DMatrix<f64>, n: usize, b: &mut [f64]) {
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[(i, k)] * b[k];
+        }
+        b[i] = s / l[(i, i)];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in (i + 1)..n {
+            s -= l[(k, i)] * b[k];
+        }
+        b[i] = s / l[(i, i)];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cholesky_solves_a_spd_system() {
+        let a = DMatrix::from_row_slice(3, 3, &[4.0, 2.0, 0.4, 2.0, 5.0, 1.0, 0.4, 1.0, 3.0]);
+        let mut l = a.clone();
+        assert!(cholesky_in_place(&mut l, 3));
+        let x_true = [1.0, -2.0, 0.5];
+        let mut b = [0.0; 3];
+        for i in 0..3 {
+            b[i] = (0..3).map(|j| a[(i, j)] * x_true[j]).sum();
+        }
+        cholesky_solve(&l, 3, &mut b);
+        for i in 0..3 {
+            assert!((b[i] - x_true[i]).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn cholesky_rejects_indefinite() {
+        let mut a = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
+        assert!(!cholesky_in_place(&mut a, 2));
+    }
+}
