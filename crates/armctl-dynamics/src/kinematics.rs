@@ -1,0 +1,197 @@
+//! Forward kinematics, frame poses, frame Jacobians (world-aligned and
+//! local, 6×n and 3×n position-only) and the acceleration bias J̇q̇.
+
+use nalgebra::{Isometry3, Matrix3xX, Matrix6xX, Vector3, Vector6};
+
+use crate::data::{check_arg, check_data, Data, ReferenceFrame};
+use crate::error::DynamicsError;
+use crate::model::{FrameId, Model, NO_PARENT};
+use crate::spatial::{Motion, Se3};
+
+/// Fills `li_m_i` and `o_m_i` for `q` (inputs already checked).
+#[inline]
+pub(crate) fn fk_pass(m: &Model, d: &mut Data, q: &[f64]) {
+    for (i, ((jm, qi), li)) in m.jm.iter().zip(q).zip(d.li_m_i.iter_mut()).enumerate() {
+        *li = jm.local_transform(*qi);
+        d.o_m_i[i] = if jm.parent == NO_PARENT {
+            *li
+        } else {
+            d.o_m_i[jm.parent].compose(li)
+        };
+    }
+}
+
+/// World pose of a frame from the last kinematics pass (internal form).
+#[inline]
+pub(crate) fn frame_world(m: &Model, d: &Data, frame: FrameId) -> Se3 {
+    let (body, place) = &m.frame_se3[frame];
+    if *body == NO_PARENT {
+        *place
+    } else {
+        d.o_m_i[*body].compose(place)
+    }
+}
+
+pub(crate) fn check_frame(m: &Model, frame: FrameId) -> Result<(), DynamicsError> {
+    if frame < m.frame_se3.len() {
+        Ok(())
+    } else {
+        Err(DynamicsError::UnknownFrame { id: frame })
+    }
+}
+
+/// Body poses for `q`, into `data.body_poses`.
+pub fn forward_kinematics(m: &Model, d: &mut Data, q: &[f64]) -> Result<(), DynamicsError> {
+    check_data(m, d)?;
+    check_arg(m, "q", q)?;
+    fk_pass(m, d, q);
+    for (pose, o) in d.body_poses.iter_mut().zip(&d.o_m_i) {
+        *pose = o.to_isometry();
+    }
+    Ok(())
+}
+
+/// World pose of a frame; requires `forward_kinematics` (or any kernel that
+/// runs kinematics, e.g. `frame_jacobian`) on the same `data`.
+pub fn frame_pose(m: &Model, d: &Data, frame: FrameId) -> Result<Isometry3<f64>, DynamicsError> {
+    check_data(m, d)?;
+    check_frame(m, frame)?;
+    Ok(frame_world(m, d, frame).to_isometry())
+}
+
+/// World position of a frame's origin; requires a kinematics pass on `data`.
+pub fn frame_position(m: &Model, d: &Data, frame: FrameId) -> Result<Vector3<f64>, DynamicsError> {
+    check_data(m, d)?;
+    check_frame(m, frame)?;
+    Ok(frame_world(m, d, frame).p)
+}
+
+/// Writes the world-aligned Jacobian of `frame` (after `fk_pass`).
+fn fill_jacobian_world(m: &Model, d: &mut Data, frame: FrameId) -> Se3 {
+    let of = frame_world(m, d, frame);
+    d.jacobian.fill(0.0);
+    let mut j = m.frame_se3[frame].0;
+    while j != NO_PARENT {
+        let jm = &m.jm[j];
+        let o = &d.o_m_i[j];
+        let z = o.r * jm.axis.vector();
+        let mut col = d.jacobian.column_mut(j);
+        if jm.prismatic {
+            col.fixed_rows_mut::<3>(0).copy_from(&z);
+        } else {
+            col.fixed_rows_mut::<3>(0).copy_from(&z.cross(&(of.p - o.p)));
+            col.fixed_rows_mut::<3>(3).copy_from(&z);
+        }
+        j = jm.parent;
+    }
+    of
+}
+
+/// 6×n geometric Jacobian of `frame` (runs forward kinematics itself).
+///
+/// Rows `[v; ω]`: `v` is the velocity of the frame origin, `ω` the angular
+/// velocity, both in world axes (`WorldAligned`) or frame axes (`Local`).
+pub fn frame_jacobian<'d>(
+    m: &Model,
+    d: &'d mut Data,
+    q: &[f64],
+    frame: FrameId,
+    rf: ReferenceFrame,
+) -> Result<&'d Matrix6xX<f64>, DynamicsError> {
+    check_data(m, d)?;
+    check_arg(m, "q", q)?;
+    check_frame(m, frame)?;
+    fk_pass(m, d, q);
+    let of = fill_jacobian_world(m, d, frame);
+    if rf == ReferenceFrame::Local {
+        for mut col in d.jacobian.column_iter_mut() {
+            let v = of.r.tr_mul(&col.fixed_rows::<3>(0).into_owned());
+            let w = of.r.tr_mul(&col.fixed_rows::<3>(3).into_owned());
+            col.fixed_rows_mut::<3>(0).copy_from(&v);
+            col.fixed_rows_mut::<3>(3).copy_from(&w);
+        }
+    }
+    Ok(&d.jacobian)
+}
+
+/// World position of `frame` and its 3×n position Jacobian (world axes),
+/// into `data.position_jacobian` — what a Cartesian position controller needs.
+pub fn frame_position_jacobian<'d>(
+    m: &Model,
+    d: &'d mut Data,
+    q: &[f64],
+    frame: FrameId,
+) -> Result<(Vector3<f64>, &'d Matrix3xX<f64>), DynamicsError> {
+    check_data(m, d)?;
+    check_arg(m, "q", q)?;
+    check_frame(m, frame)?;
+    fk_pass(m, d, q);
+    let of = frame_world(m, d, frame);
+    d.position_jacobian.fill(0.0);
+    let mut j = m.frame_se3[frame].0;
+    while j != NO_PARENT {
+        let jm = &m.jm[j];
+        let o = &d.o_m_i[j];
+        let z = o.r * jm.axis.vector();
+        let col = if jm.prismatic { z } else { z.cross(&(of.p - o.p)) };
+        d.position_jacobian.column_mut(j).copy_from(&col);
+        j = jm.parent;
+    }
+    Ok((of.p, &d.position_jacobian))
+}
+
+/// World pose of `frame` and its 6×n world-aligned Jacobian in one pass.
+pub fn frame_pose_jacobian<'d>(
+    m: &Model,
+    d: &'d mut Data,
+    q: &[f64],
+    frame: FrameId,
+) -> Result<(Isometry3<f64>, &'d Matrix6xX<f64>), DynamicsError> {
+    check_data(m, d)?;
+    check_arg(m, "q", q)?;
+    check_frame(m, frame)?;
+    fk_pass(m, d, q);
+    let of = fill_jacobian_world(m, d, frame);
+    Ok((of.to_isometry(), &d.jacobian))
+}
+
+/// J̇(q, q̇) q̇ of `frame` in world-aligned axes ([v; ω], classical acceleration bias):
+/// the frame origin's linear and angular acceleration when q̈ = 0.
+pub fn jacobian_dot_times_qd<'d>(
+    m: &Model,
+    d: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    frame: FrameId,
+) -> Result<&'d Vector6<f64>, DynamicsError> {
+    check_data(m, d)?;
+    check_arg(m, "q", q)?;
+    check_arg(m, "qd", qd)?;
+    check_frame(m, frame)?;
+    fk_pass(m, d, q);
+    for (i, jm) in m.jm.iter().enumerate() {
+        let x = &d.li_m_i[i];
+        let (vp, ap) = if jm.parent == NO_PARENT {
+            (Motion::ZERO, Motion::ZERO)
+        } else {
+            (d.v[jm.parent], d.a[jm.parent])
+        };
+        let v = x.act_inv_motion(&vp).add(&jm.s_times(qd[i]));
+        let a = x.act_inv_motion(&ap).add(&jm.cross_s(&v, qd[i]));
+        d.v[i] = v;
+        d.a[i] = a;
+    }
+    let (body, place) = m.frame_se3[frame];
+    if body == NO_PARENT {
+        d.jdot_qd = Vector6::zeros();
+        return Ok(&d.jdot_qd);
+    }
+    let vf = place.act_inv_motion(&d.v[body]);
+    let af = place.act_inv_motion(&d.a[body]);
+    let lin = af.v + vf.w.cross(&vf.v);
+    let r = d.o_m_i[body].r * place.r;
+    let lw = r * lin;
+    let aw = r * af.w;
+    d.jdot_qd = Vector6::new(lw.x, lw.y, lw.z, aw.x, aw.y, aw.z);
+    Ok(&d.jdot_qd)
+}

@@ -1,0 +1,504 @@
+//! The immutable kinematic-tree description ([`Model`]) and its public parts
+//! (joints, frames, inertias, limits), plus the precomputed per-joint data the
+//! kernels run on (axis kind, placement as rotation + translation, inertia
+//! about the body origin).
+
+use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
+
+use crate::data::Data;
+use crate::error::ModelError;
+use crate::spatial::{BodyInertia, Force, Motion, Se3};
+
+/// Index of a movable joint / the body it carries (0-based, depth-first order).
+pub type JointIndex = usize;
+/// Index of a named frame (every URDF link, including ones merged by fixed joints).
+pub type FrameId = usize;
+
+/// Motion of a movable joint, expressed in the joint frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum JointType {
+    /// Rotation about `axis` (a bounded revolute or an unbounded continuous joint).
+    Revolute {
+        /// Unit rotation axis in the joint frame.
+        axis: Unit<Vector3<f64>>,
+    },
+    /// Translation along `axis`.
+    Prismatic {
+        /// Unit translation axis in the joint frame.
+        axis: Unit<Vector3<f64>>,
+    },
+}
+
+impl JointType {
+    /// Revolute about the joint frame's z axis (the DH case).
+    pub fn revolute_z() -> JointType {
+        JointType::Revolute {
+            axis: Vector3::z_axis(),
+        }
+    }
+    /// Prismatic along the joint frame's z axis (the DH case).
+    pub fn prismatic_z() -> JointType {
+        JointType::Prismatic {
+            axis: Vector3::z_axis(),
+        }
+    }
+    /// The unit axis.
+    pub fn axis(&self) -> Unit<Vector3<f64>> {
+        match self {
+            JointType::Revolute { axis } | JointType::Prismatic { axis } => *axis,
+        }
+    }
+    /// True for prismatic joints.
+    pub fn is_prismatic(&self) -> bool {
+        matches!(self, JointType::Prismatic { .. })
+    }
+}
+
+/// Position, velocity and effort limits of a joint (SI; infinite = none).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointLimits {
+    /// Lower position limit (rad or m).
+    pub lower: f64,
+    /// Upper position limit (rad or m).
+    pub upper: f64,
+    /// Velocity limit (rad/s or m/s).
+    pub velocity: f64,
+    /// Effort limit (N m or N).
+    pub effort: f64,
+}
+
+impl JointLimits {
+    /// No limits at all (continuous joints, DH tables without limits).
+    pub fn unlimited() -> JointLimits {
+        JointLimits {
+            lower: f64::NEG_INFINITY,
+            upper: f64::INFINITY,
+            velocity: f64::INFINITY,
+            effort: f64::INFINITY,
+        }
+    }
+}
+
+impl Default for JointLimits {
+    fn default() -> Self {
+        JointLimits::unlimited()
+    }
+}
+
+/// Mass, centre of mass (in the body frame) and rotational inertia about the
+/// centre of mass (in the body frame's axes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Inertia {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Centre of mass in the body frame (m).
+    pub com: Vector3<f64>,
+    /// Rotational inertia about the centre of mass, body axes (kg m²).
+    pub inertia_com: Matrix3<f64>,
+}
+
+impl Inertia {
+    /// A point mass at `com`.
+    pub fn point_mass(mass: f64, com: Vector3<f64>) -> Self {
+        Inertia {
+            mass,
+            com,
+            inertia_com: Matrix3::zeros(),
+        }
+    }
+    /// No mass (a link without `<inertial>`).
+    pub fn zero() -> Self {
+        Inertia {
+            mass: 0.0,
+            com: Vector3::zeros(),
+            inertia_com: Matrix3::zeros(),
+        }
+    }
+    /// True if mass and rotational inertia are all zero.
+    pub fn is_zero(&self) -> bool {
+        self.mass == 0.0 && self.inertia_com.iter().all(|x| *x == 0.0)
+    }
+
+    /// Checks physical consistency: finite, mass ≥ 0, inertia symmetric,
+    /// positive semi-definite, principal moments obeying the triangle
+    /// inequality. Returns a description of the first problem.
+    pub fn validate(&self) -> Result<(), String> {
+        if !self.mass.is_finite() || !self.com.iter().all(|x| x.is_finite()) {
+            return Err("mass or centre of mass is not finite".into());
+        }
+        if !self.inertia_com.iter().all(|x| x.is_finite()) {
+            return Err("inertia is not finite".into());
+        }
+        if self.mass < 0.0 {
+            return Err(format!("negative mass {}", self.mass));
+        }
+        let i = &self.inertia_com;
+        let scale = i.abs().max().max(f64::MIN_POSITIVE);
+        let asym = (i - i.transpose()).abs().max();
+        if asym > 1e-9 * scale {
+            return Err("inertia matrix is not symmetric".into());
+        }
+        if scale <= f64::MIN_POSITIVE {
+            return Ok(());
+        }
+        let eig = nalgebra::SymmetricEigen::new(*i).eigenvalues;
+        let tol = 1e-9 * scale;
+        let (a, b, c) = (eig[0], eig[1], eig[2]);
+        if a < -tol || b < -tol || c < -tol {
+            return Err(format!(
+                "inertia is not positive-definite (principal moments {a:.6e}, {b:.6e}, {c:.6e})"
+            ));
+        }
+        if a + b < c - tol || a + c < b - tol || b + c < a - tol {
+            return Err(format!(
+                "principal moments {a:.6e}, {b:.6e}, {c:.6e} violate the triangle inequality"
+            ));
+        }
+        Ok(())
+    }
+
+    pub(crate) fn to_body(self) -> BodyInertia {
+        BodyInertia::from_com(self.mass, &self.com, &self.inertia_com)
+    }
+
+    pub(crate) fn from_body(b: &BodyInertia) -> Inertia {
+        if b.m <= 0.0 {
+            return Inertia {
+                mass: 0.0,
+                com: Vector3::zeros(),
+                inertia_com: b.i,
+            };
+        }
+        let c = b.h / b.m;
+        let ic = b.i - b.m * (Matrix3::identity() * c.dot(&c) - c * c.transpose());
+        Inertia {
+            mass: b.m,
+            com: c,
+            inertia_com: ic,
+        }
+    }
+}
+
+/// A movable joint of the tree.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Joint {
+    /// Joint name (URDF `name`).
+    pub name: String,
+    /// Revolute or prismatic, with its axis.
+    pub joint_type: JointType,
+    /// Parent joint (None = attached to the fixed base).
+    pub parent: Option<JointIndex>,
+    /// Pose of the joint frame in the parent body frame at q = 0.
+    pub placement: Isometry3<f64>,
+    /// Limits.
+    pub limits: JointLimits,
+    /// Inertia of the body this joint moves (fixed children merged in).
+    pub inertia: Inertia,
+}
+
+/// A named frame rigidly attached to a body (or to the base).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    /// Frame (link) name.
+    pub name: String,
+    /// Body it is attached to (None = base).
+    pub parent: Option<JointIndex>,
+    /// Pose in that body's frame.
+    pub placement: Isometry3<f64>,
+}
+
+/// Axis alignment of a joint, so the kernels can skip multiplications by 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Axis {
+    X,
+    Y,
+    Z,
+    General(Vector3<f64>),
+}
+
+impl Axis {
+    pub(crate) fn classify(a: &Vector3<f64>) -> Axis {
+        if a.x == 1.0 && a.y == 0.0 && a.z == 0.0 {
+            Axis::X
+        } else if a.x == 0.0 && a.y == 1.0 && a.z == 0.0 {
+            Axis::Y
+        } else if a.x == 0.0 && a.y == 0.0 && a.z == 1.0 {
+            Axis::Z
+        } else {
+            Axis::General(*a)
+        }
+    }
+
+    #[inline(always)]
+    pub(crate) fn vector(&self) -> Vector3<f64> {
+        match self {
+            Axis::X => Vector3::x(),
+            Axis::Y => Vector3::y(),
+            Axis::Z => Vector3::z(),
+            Axis::General(a) => *a,
+        }
+    }
+
+    #[inline(always)]
+    fn dot(&self, x: &Vector3<f64>) -> f64 {
+        match self {
+            Axis::X => x.x,
+            Axis::Y => x.y,
+            Axis::Z => x.z,
+            Axis::General(a) => a.dot(x),
+        }
+    }
+
+    #[inline(always)]
+    fn scaled(&self, s: f64) -> Vector3<f64> {
+        match self {
+            Axis::X => Vector3::new(s, 0.0, 0.0),
+            Axis::Y => Vector3::new(0.0, s, 0.0),
+            Axis::Z => Vector3::new(0.0, 0.0, s),
+            Axis::General(a) => a * s,
+        }
+    }
+}
+
+/// Kernel-side description of one movable joint and the body it carries.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct JointModel {
+    /// Parent joint index or `NO_PARENT`.
+    pub parent: usize,
+    pub prismatic: bool,
+    pub axis: Axis,
+    pub placement: Se3,
+    /// Body inertia about the body origin, body axes.
+    pub inertia: BodyInertia,
+}
+
+pub(crate) const NO_PARENT: usize = usize::MAX;
+
+impl JointModel {
+    /// `parentMchild(q) = placement · joint(q)`.
+    #[inline(always)]
+    pub(crate) fn local_transform(&self, q: f64) -> Se3 {
+        let pl = &self.placement;
+        if self.prismatic {
+            return Se3 {
+                r: pl.r,
+                p: pl.p + pl.r * self.axis.scaled(q),
+            };
+        }
+        let (s, c) = q.sin_cos();
+        let r = &pl.r;
+        let r = match self.axis {
+            // R · Rz(q): mixes columns 0 and 1 only.
+            Axis::Z => {
+                let c0 = r.column(0) * c + r.column(1) * s;
+                let c1 = r.column(1) * c - r.column(0) * s;
+                Matrix3::from_columns(&[c0, c1, r.column(2).into_owned()])
+            }
+            Axis::Y => {
+                let c0 = r.column(0) * c - r.column(2) * s;
+                let c2 = r.column(0) * s + r.column(2) * c;
+                Matrix3::from_columns(&[c0, r.column(1).into_owned(), c2])
+            }
+            Axis::X => {
+                let c1 = r.column(1) * c + r.column(2) * s;
+                let c2 = r.column(2) * c - r.column(1) * s;
+                Matrix3::from_columns(&[r.column(0).into_owned(), c1, c2])
+            }
+            Axis::General(a) => {
+                // Rodrigues: R(a, q) = c I + s â + (1 − c) a aᵀ
+                let k = 1.0 - c;
+                let rj = Matrix3::new(
+                    c + k * a.x * a.x,
+                    k * a.x * a.y - s * a.z,
+                    k * a.x * a.z + s * a.y,
+                    k * a.y * a.x + s * a.z,
+                    c + k * a.y * a.y,
+                    k * a.y * a.z - s * a.x,
+                    k * a.z * a.x - s * a.y,
+                    k * a.z * a.y + s * a.x,
+                    c + k * a.z * a.z,
+                );
+                r * rj
+            }
+        };
+        Se3 { r, p: pl.p }
+    }
+
+    /// `S · x`: the joint's motion subspace times a scalar rate.
+    #[inline(always)]
+    pub(crate) fn s_times(&self, x: f64) -> Motion {
+        if self.prismatic {
+            Motion {
+                w: Vector3::zeros(),
+                v: self.axis.scaled(x),
+            }
+        } else {
+            Motion {
+                w: self.axis.scaled(x),
+                v: Vector3::zeros(),
+            }
+        }
+    }
+
+    /// `Sᵀ f`: the generalised force of a spatial force.
+    #[inline(always)]
+    pub(crate) fn s_dot(&self, f: &Force) -> f64 {
+        if self.prismatic {
+            self.axis.dot(&f.f)
+        } else {
+            self.axis.dot(&f.n)
+        }
+    }
+
+    /// `v × (S x)`, specialised for the aligned axes.
+    #[inline(always)]
+    pub(crate) fn cross_s(&self, v: &Motion, x: f64) -> Motion {
+        let a = self.axis.scaled(x);
+        if self.prismatic {
+            Motion {
+                w: Vector3::zeros(),
+                v: v.w.cross(&a),
+            }
+        } else {
+            Motion {
+                w: v.w.cross(&a),
+                v: v.v.cross(&a),
+            }
+        }
+    }
+}
+
+/// Immutable kinematic-tree description.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    pub(crate) name: String,
+    pub(crate) gravity: Vector3<f64>,
+    pub(crate) joints: Vec<Joint>,
+    pub(crate) frames: Vec<Frame>,
+    pub(crate) body_names: Vec<String>,
+    pub(crate) jm: Vec<JointModel>,
+    /// Per frame: (body or NO_PARENT, placement in body).
+    pub(crate) frame_se3: Vec<(usize, Se3)>,
+    pub(crate) tip: FrameId,
+    pub(crate) warnings: Vec<String>,
+    pub(crate) base_inertia: Inertia,
+    /// True if joint i's parent is i − 1 for all i (a serial chain).
+    pub(crate) is_chain: bool,
+}
+
+impl Model {
+    /// The robot name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// Number of configuration coordinates (== `nv`).
+    pub fn nq(&self) -> usize {
+        self.jm.len()
+    }
+    /// Number of velocity coordinates.
+    pub fn nv(&self) -> usize {
+        self.jm.len()
+    }
+    /// The movable joints in depth-first order.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+    /// Every named frame (every URDF link, merged ones included).
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+    /// Gravity in the world frame (m/s²).
+    pub fn gravity(&self) -> Vector3<f64> {
+        self.gravity
+    }
+    /// Names of the movable joints, in order.
+    pub fn joint_names(&self) -> impl Iterator<Item = &str> + '_ {
+        self.joints.iter().map(|j| j.name.as_str())
+    }
+    /// Name of the body (link) moved by each joint.
+    pub fn body_names(&self) -> &[String] {
+        &self.body_names
+    }
+    /// Index of a movable joint by name.
+    pub fn joint_index(&self, name: &str) -> Option<JointIndex> {
+        self.joints.iter().position(|j| j.name == name)
+    }
+    /// Non-fatal findings of the loader (links without `<inertial>`, ...).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+    /// Inertia rigidly attached to the fixed base (no effect on the dynamics).
+    pub fn base_inertia(&self) -> &Inertia {
+        &self.base_inertia
+    }
+    /// Total mass of the moving bodies (kg).
+    pub fn moving_mass(&self) -> f64 {
+        self.jm.iter().map(|j| j.inertia.m).sum()
+    }
+    /// Total mass including the base (kg).
+    pub fn total_mass(&self) -> f64 {
+        self.moving_mass() + self.base_inertia.mass
+    }
+    /// True if the tree is a serial chain (joint i's parent is joint i − 1).
+    pub fn is_serial_chain(&self) -> bool {
+        self.is_chain
+    }
+    /// Frame id by name.
+    pub fn frame_id(&self, name: &str) -> Result<FrameId, ModelError> {
+        self.frames
+            .iter()
+            .position(|f| f.name == name)
+            .ok_or_else(|| ModelError::UnknownFrame {
+                name: name.to_string(),
+                model: self.name.clone(),
+            })
+    }
+    /// The default tip: the last link of the deepest chain (or set by `with_tip`).
+    pub fn tip(&self) -> FrameId {
+        self.tip
+    }
+    /// Returns the model with `name` as its tip frame.
+    pub fn with_tip(mut self, name: &str) -> Result<Model, ModelError> {
+        self.tip = self.frame_id(name)?;
+        Ok(self)
+    }
+    /// Returns a copy with a point payload of `mass` at `offset` in the tip frame.
+    pub fn with_payload(&self, mass: f64, offset: Vector3<f64>) -> Result<Model, ModelError> {
+        if !mass.is_finite() || mass < 0.0 || !offset.iter().all(|x| x.is_finite()) {
+            return Err(ModelError::invalid(
+                "payload",
+                "",
+                format!("payload mass {mass} kg at {offset:?} must be finite and non-negative"),
+            ));
+        }
+        let (body, place) = self.frame_se3[self.tip];
+        if body == NO_PARENT {
+            return Err(ModelError::invalid(
+                "payload",
+                &self.frames[self.tip].name,
+                "the tip frame is fixed to the base; a payload there has no effect",
+            ));
+        }
+        let mut m = self.clone();
+        let c = place.transform_point(&offset);
+        let add = BodyInertia::from_com(mass, &c, &Matrix3::zeros());
+        m.jm[body].inertia.add_assign(&add);
+        m.joints[body].inertia = Inertia::from_body(&m.jm[body].inertia);
+        Ok(m)
+    }
+    /// A workspace sized for this model.
+    pub fn data(&self) -> Data {
+        Data::new(self)
+    }
+
+    /// Depth of every joint (1 = attached to the base).
+    pub(crate) fn depth(&self, j: usize) -> usize {
+        let mut d = 0;
+        let mut k = j;
+        while k != NO_PARENT {
+            d += 1;
+            k = self.jm[k].parent;
+        }
+        d
+    }
+}

@@ -1,0 +1,165 @@
+//! Recursive Newton–Euler inverse dynamics (Featherstone 2008, Table 5.1),
+//! in body coordinates, and the terms derived from it: g(q), C(q, q̇) q̇, and
+//! RNEA with an external wrench.
+
+use nalgebra::{DVector, Vector3, Vector6};
+
+use crate::data::{check_arg, check_data, Data};
+use crate::error::DynamicsError;
+use crate::kinematics::{check_frame, frame_world};
+use crate::model::{FrameId, Model, NO_PARENT};
+use crate::spatial::{Force, Motion};
+
+/// Which output field a pass writes.
+#[derive(Clone, Copy)]
+enum Out {
+    Tau,
+    Gravity,
+    Coriolis,
+}
+
+/// Forward then backward recursion; body forces end in `d.f`, joint forces
+/// in the chosen output. `qd`/`qdd` = None means zero; `grav` false means
+/// no gravity. `ext` is an external force on a body, in body coordinates.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn rnea_pass(
+    m: &Model,
+    d: &mut Data,
+    q: &[f64],
+    qd: Option<&[f64]>,
+    qdd: Option<&[f64]>,
+    grav: bool,
+    ext: Option<(usize, Force)>,
+    out: Out,
+) {
+    let a0 = Motion {
+        w: Vector3::zeros(),
+        v: if grav { -m.gravity } else { Vector3::zeros() },
+    };
+    for (i, jm) in m.jm.iter().enumerate() {
+        let x = jm.local_transform(q[i]);
+        d.li_m_i[i] = x;
+        let (vp, ap) = if jm.parent == NO_PARENT {
+            (Motion::ZERO, a0)
+        } else {
+            (d.v[jm.parent], d.a[jm.parent])
+        };
+        let mut a = x.act_inv_motion(&ap);
+        let v = match qd {
+            Some(qd) => {
+                let v = x.act_inv_motion(&vp).add(&jm.s_times(qd[i]));
+                a = a.add(&jm.cross_s(&v, qd[i]));
+                v
+            }
+            None => Motion::ZERO,
+        };
+        if let Some(qdd) = qdd {
+            a = a.add(&jm.s_times(qdd[i]));
+        }
+        d.v[i] = v;
+        d.a[i] = a;
+        let inertia = &jm.inertia;
+        let mut f = inertia.mul_motion(&a);
+        if qd.is_some() {
+            f.add_assign(&v.cross_force(&inertia.mul_motion(&v)));
+        }
+        d.f[i] = f;
+    }
+    if let Some((body, fe)) = ext {
+        d.f[body].sub_assign(&fe);
+    }
+    let target = match out {
+        Out::Tau => &mut d.tau,
+        Out::Gravity => &mut d.gravity,
+        Out::Coriolis => &mut d.coriolis_times_qd,
+    };
+    for i in (0..m.jm.len()).rev() {
+        let jm = &m.jm[i];
+        let fi = d.f[i];
+        target[i] = jm.s_dot(&fi);
+        if jm.parent != NO_PARENT {
+            let fp = d.li_m_i[i].act_force(&fi);
+            d.f[jm.parent].add_assign(&fp);
+        }
+    }
+}
+
+/// Inverse dynamics τ = M q̈ + C q̇ + g (RNEA), into `data.tau`.
+pub fn rnea<'d>(
+    m: &Model,
+    d: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> Result<&'d DVector<f64>, DynamicsError> {
+    check_data(m, d)?;
+    check_arg(m, "q", q)?;
+    check_arg(m, "qd", qd)?;
+    check_arg(m, "qdd", qdd)?;
+    rnea_pass(m, d, q, Some(qd), Some(qdd), true, None, Out::Tau);
+    Ok(&d.tau)
+}
+
+/// RNEA with an external wrench `[f; n]` (world-aligned axes, at the frame
+/// origin) acting on `frame`: τ = M q̈ + C q̇ + g − Jᵀ w, into `data.tau`.
+pub fn rnea_with_wrench<'d>(
+    m: &Model,
+    d: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    frame: FrameId,
+    wrench: &Vector6<f64>,
+) -> Result<&'d DVector<f64>, DynamicsError> {
+    check_data(m, d)?;
+    check_arg(m, "q", q)?;
+    check_arg(m, "qd", qd)?;
+    check_arg(m, "qdd", qdd)?;
+    check_frame(m, frame)?;
+    if let Some(index) = wrench.iter().position(|x| !x.is_finite()) {
+        return Err(DynamicsError::NonFiniteWrench { index });
+    }
+    let body = m.frame_se3[frame].0;
+    if body == NO_PARENT {
+        // A wrench on the base does not reach the joints.
+        rnea_pass(m, d, q, Some(qd), Some(qdd), true, None, Out::Tau);
+        return Ok(&d.tau);
+    }
+    // World poses are needed to express the wrench in body coordinates; a
+    // kinematics pass first keeps the RNEA pass itself branch-free.
+    crate::kinematics::fk_pass(m, d, q);
+    let of = frame_world(m, d, frame);
+    let ob = d.o_m_i[body];
+    let fw = Vector3::new(wrench[0], wrench[1], wrench[2]);
+    let nw = Vector3::new(wrench[3], wrench[4], wrench[5]);
+    let n_about_body = nw + (of.p - ob.p).cross(&fw);
+    let fe = Force {
+        n: ob.r.tr_mul(&n_about_body),
+        f: ob.r.tr_mul(&fw),
+    };
+    rnea_pass(m, d, q, Some(qd), Some(qdd), true, Some((body, fe)), Out::Tau);
+    Ok(&d.tau)
+}
+
+/// Generalised gravity g(q), into `data.gravity`.
+pub fn gravity<'d>(m: &Model, d: &'d mut Data, q: &[f64]) -> Result<&'d DVector<f64>, DynamicsError> {
+    check_data(m, d)?;
+    check_arg(m, "q", q)?;
+    rnea_pass(m, d, q, None, None, true, None, Out::Gravity);
+    Ok(&d.gravity)
+}
+
+/// C(q, q̇) q̇ (Coriolis and centrifugal torques), into `data.coriolis_times_qd`.
+pub fn coriolis_times_qd<'d>(
+    m: &Model,
+    d: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+) -> Result<&'d DVector<f64>, DynamicsError> {
+    check_data(m, d)?;
+    check_arg(m, "q", q)?;
+    check_arg(m, "qd", qd)?;
+    rnea_pass(m, d, q, Some(qd), None, false, None, Out::Coriolis);
+    Ok(&d.coriolis_times_qd)
+}
