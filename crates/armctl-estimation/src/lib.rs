@@ -38,6 +38,7 @@ mod guards;
 mod linalg;
 mod report;
 mod rls;
+mod ud;
 
 pub use error::EstimationError;
 pub use guards::{Forgetting, Guards, ParamBound, ResetPolicy, TraceCeiling};
@@ -45,6 +46,9 @@ pub use report::{EstimatorStats, SkipReason, UpdateReport, UpdateStatus};
 #[cfg(feature = "std")]
 pub use rls::DynRls;
 pub use rls::{FixedRls, Rls};
+#[cfg(feature = "std")]
+pub use ud::DynUdRls;
+pub use ud::{FixedUdRls, UdRls};
 
 /// A single-output recursive estimator of y(k) = θᵀ φ(k−1) + e(k).
 ///

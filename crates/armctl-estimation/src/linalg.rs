@@ -109,7 +109,6 @@ where
 ///
 /// and the gain of Koivo–Guo (11) is P(k)φ = kscale · g.
 #[derive(Debug, Clone, Copy)]
-#[allow(dead_code)] // alpha0/extra are read by the UD form
 pub(crate) struct Plan {
     pub alpha0: f64,
     pub scale: f64,
