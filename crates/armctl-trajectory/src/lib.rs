@@ -1,10 +1,41 @@
 //! Cartesian and joint trajectories, the papers' reference paths, and
 //! inverse kinematics.
 //!
-//! INTERFACE SKELETON: [`sample`] holds the types other crates rely on
-//! (samples and the two trajectory traits); the trajectory owner adds the
-//! paths, profiles and IK around them.
+//! * [`sample`]: the shared sample types and the two trajectory traits
+//!   ([`CartesianTrajectory`], [`JointTrajectory`]); [`sampling`]: the
+//!   discrete sequence a controller with period T consumes.
+//! * Cartesian paths, all "geometry × [`TimeLaw`]": [`LinePath`],
+//!   [`CircleArc`], [`ParametricCurve`], [`Polyline`], orientation
+//!   ([`OrientationPath`], [`Oriented`]) and composition ([`Hold`],
+//!   [`Reversed`], [`Sequence`]).
+//! * [`units`]: `inches`, `degrees`, `pounds` → SI, at the edges.
+//! * [`paper`]: the Koivo–Guo and Li–Han reference paths by name.
+//!
+//! Every constructor validates its input and returns a typed
+//! [`TrajectoryError`]; sampling never allocates.
 
+pub mod circle;
+pub mod compose;
+pub mod curve;
+pub mod error;
+pub mod joint;
+pub mod line;
+pub mod orientation;
+pub mod paper;
+pub mod polyline;
+pub mod profile;
 pub mod sample;
+pub mod sampling;
+pub mod units;
 
+pub use circle::CircleArc;
+pub use compose::{Hold, Reversed, Sequence, SharedPath, Stationary};
+pub use curve::ParametricCurve;
+pub use error::{IkError, IkErrorKind, TrajectoryError};
+pub use joint::{QuinticJoint, QuinticSpline, TrapezoidalJoint};
+pub use line::LinePath;
+pub use orientation::{OrientationPath, Oriented};
+pub use polyline::{Polyline, SegmentTiming};
+pub use profile::{Progress, TimeLaw};
 pub use sample::{CartesianSample, CartesianTrajectory, JointSample, JointTrajectory};
+pub use sampling::{CartesianSamples, JointTable, SampleClock};

@@ -64,6 +64,22 @@ pub trait JointTrajectory {
     fn duration(&self) -> f64;
     /// Writes the sample at time `t` into `out` (sized `dof()`); allocation-free.
     fn sample_into(&self, t: f64, out: &mut JointSample);
+
+    /// The sample at `t` in a fresh [`JointSample`] (allocates; for setup
+    /// and reports, not per-sample loops).
+    fn sample_at(&self, t: f64) -> JointSample {
+        let mut s = JointSample::zeros(self.dof());
+        self.sample_into(t, &mut s);
+        s
+    }
+
+    /// Tabulates the trajectory at period `period` (see [`crate::SampleClock`]).
+    fn tabulate(&self, period: f64) -> Result<crate::JointTable, crate::TrajectoryError>
+    where
+        Self: Sized,
+    {
+        crate::JointTable::new(self, period)
+    }
 }
 
 /// A Cartesian trajectory of the tip. Before 0 it holds its start, after
@@ -73,4 +89,13 @@ pub trait CartesianTrajectory {
     fn duration(&self) -> f64;
     /// The sample at time `t`; allocation-free.
     fn sample(&self, t: f64) -> CartesianSample;
+
+    /// The samples a controller with period `period` consumes, t_k = k T for
+    /// k = 0..=⌈duration/T⌉ (see [`crate::SampleClock`]).
+    fn samples(&self, period: f64) -> Result<crate::CartesianSamples<'_, Self>, crate::TrajectoryError>
+    where
+        Self: Sized,
+    {
+        crate::CartesianSamples::new(self, period)
+    }
 }
