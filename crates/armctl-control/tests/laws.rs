@@ -1,0 +1,486 @@
+//! Each control law checked against an independent computation: finite
+//! differences of the potential (Li–Han), forward dynamics (computed torque,
+//! operational space), the Jacobian (resolved rate), the motor's forward
+//! model (adapter), a closed-form AR plant (Koivo–Guo), and the typed errors.
+#![allow(clippy::needless_range_loop)]
+
+use armctl_control::*;
+use armctl_dynamics::{self as dynamics, robots, Model};
+use armctl_trajectory::{CartesianSample, JointSample};
+use nalgebra::{DVector, UnitQuaternion, Vector3};
+
+const Q6: [f64; 6] = [0.3, -0.6, 0.9, 0.4, -0.5, 0.7];
+
+fn meas(q: &[f64], qd: &[f64]) -> Measurement {
+    Measurement {
+        t: 0.0,
+        q: DVector::from_column_slice(q),
+        qd: DVector::from_column_slice(qd),
+    }
+}
+
+fn cart(x: CartesianSample) -> Reference {
+    Reference {
+        joint: None,
+        cartesian: Some(x),
+    }
+}
+
+fn tip_pose(model: &Model, q: &[f64]) -> nalgebra::Isometry3<f64> {
+    let mut d = model.data();
+    dynamics::forward_kinematics(model, &mut d, q).unwrap();
+    dynamics::frame_pose(model, &d, model.tip()).unwrap()
+}
+
+/// −∇_q of a scalar function of the tip pose by central differences.
+fn neg_gradient(model: &Model, q: &[f64], f: &dyn Fn(&nalgebra::Isometry3<f64>) -> f64) -> Vec<f64> {
+    let h = 1e-6;
+    (0..q.len())
+        .map(|i| {
+            let mut qp = q.to_vec();
+            let mut qm = q.to_vec();
+            qp[i] += h;
+            qm[i] -= h;
+            -(f(&tip_pose(model, &qp)) - f(&tip_pose(model, &qm))) / (2.0 * h)
+        })
+        .collect()
+}
+
+fn assert_close(a: &[f64], b: &[f64], tol: f64, what: &str) {
+    for (i, (x, y)) in a.iter().zip(b).enumerate() {
+        assert!((x - y).abs() <= tol * (1.0 + y.abs()), "{what}[{i}]: {x} vs {y}");
+    }
+}
+
+#[test]
+fn li_han_force_is_minus_gradient_of_the_potential() {
+    let model = robots::puma560();
+    let target = Vector3::new(0.35, -0.2, 0.25);
+    let mut xd = CartesianSample::at_rest(target);
+    let qdes = UnitQuaternion::from_euler_angles(0.3, -0.2, 1.0);
+    xd.orientation = Some(qdes);
+    for (space, pgain, ogain) in [
+        (
+            TaskSpace::Position,
+            LiHanGain::Constant(400.0),
+            LiHanGain::Constant(1.0),
+        ),
+        (
+            TaskSpace::Position,
+            LiHanGain::PAPER_NONLINEAR,
+            LiHanGain::Constant(1.0),
+        ),
+        (
+            TaskSpace::Pose,
+            LiHanGain::Constant(250.0),
+            LiHanGain::Nonlinear { k: 20.0, c: 0.1 },
+        ),
+    ] {
+        let cfg = LiHanConfig {
+            space,
+            orientation_gain: ogain,
+            gravity: GravityCompensation::None,
+            ..LiHanConfig::position(0.001, pgain, vec![0.0; 6])
+        };
+        let mut c = LiHanController::new(model.clone(), cfg).unwrap();
+        let mut tau = [0.0; 6];
+        c.step(&meas(&Q6, &[0.0; 6]), &cart(xd), &mut tau).unwrap();
+        let expected = neg_gradient(&model, &Q6, &|pose| {
+            let mut p = pgain.potential((pose.translation.vector - target).norm());
+            if space == TaskSpace::Pose {
+                p += ogain.potential(orientation_error(&pose.rotation, &qdes).norm());
+            }
+            p
+        });
+        assert_close(&tau, &expected, 1e-5, &format!("{space:?} {pgain:?}"));
+        // The Lyapunov function agrees with the potential at rest.
+        let v = c.lyapunov(&Q6, &[0.0; 6], &xd).unwrap();
+        assert_eq!(v.kinetic, 0.0);
+        assert!(v.potential > 0.0);
+    }
+}
+
+#[test]
+fn li_han_damping_and_gravity_terms() {
+    let model = robots::puma560();
+    let heavy = model.with_payload(2.0, Vector3::new(0.0, 0.0, 0.05)).unwrap();
+    let pose = tip_pose(&model, &Q6);
+    let xd = CartesianSample::at_rest(pose.translation.vector);
+    let qd = [0.1, -0.2, 0.3, 0.0, 0.5, -0.1];
+    let kd = [3.0, 2.0, 1.0, 0.1, 0.1, 0.05];
+    let cfg = LiHanConfig {
+        gravity: GravityCompensation::Model(Box::new(heavy.clone())),
+        ..LiHanConfig::position(0.001, LiHanGain::Constant(300.0), kd.to_vec())
+    };
+    let mut c = LiHanController::new(model.clone(), cfg).unwrap();
+    let mut tau = [0.0; 6];
+    c.step(&meas(&Q6, &qd), &cart(xd), &mut tau).unwrap();
+    let mut d = heavy.data();
+    let g = dynamics::gravity(&heavy, &mut d, &Q6).unwrap().clone();
+    let expected: Vec<f64> = (0..6).map(|j| g[j] - kd[j] * qd[j]).collect();
+    assert_close(&tau, &expected, 1e-9, "at target: G_model(q) − K_d q̇");
+}
+
+#[test]
+fn computed_torque_with_the_exact_model_imposes_the_commanded_acceleration() {
+    let model = robots::puma560();
+    let kp = [100.0, 120.0, 90.0, 60.0, 50.0, 40.0];
+    let kv = [20.0, 22.0, 19.0, 15.0, 14.0, 13.0];
+    let mut c = ComputedTorque::new(model.clone(), 0.001, &kp, &kv).unwrap();
+    let qd = [0.2, -0.1, 0.3, 0.4, -0.2, 0.1];
+    let mut js = JointSample::zeros(6);
+    for j in 0..6 {
+        js.q[j] = Q6[j] + 0.05 * (j as f64 - 2.0);
+        js.qd[j] = 0.1 * j as f64;
+        js.qdd[j] = -0.3 + 0.1 * j as f64;
+    }
+    let mut tau = [0.0; 6];
+    let r = Reference {
+        joint: Some(js.clone()),
+        cartesian: None,
+    };
+    c.step(&meas(&Q6, &qd), &r, &mut tau).unwrap();
+    let mut d = model.data();
+    let qdd = dynamics::aba(&model, &mut d, &Q6, &qd, &tau).unwrap().clone();
+    let expected: Vec<f64> = (0..6)
+        .map(|j| js.qdd[j] + kv[j] * (js.qd[j] - qd[j]) + kp[j] * (js.q[j] - Q6[j]))
+        .collect();
+    assert_close(qdd.as_slice(), &expected, 1e-8, "q̈ (ABA) vs commanded");
+}
+
+#[test]
+fn operational_space_imposes_the_task_acceleration_on_a_square_arm() {
+    let model = robots::li_han_3dof();
+    let q = [0.4, -0.7, 1.1];
+    let qd = [0.3, -0.2, 0.5];
+    let cfg = OperationalSpaceConfig {
+        period: 0.001,
+        space: TaskSpace::Position,
+        kp: 80.0,
+        kv: 15.0,
+        damping: 0.0,
+        null_damping: 0.0,
+        tip: None,
+    };
+    let mut c = OperationalSpace::new(model.clone(), cfg).unwrap();
+    let mut xd = CartesianSample::at_rest(Vector3::new(0.3, 0.2, 0.1));
+    xd.velocity = Vector3::new(0.1, 0.0, -0.1);
+    xd.acceleration = Vector3::new(0.5, -0.2, 0.3);
+    let mut tau = [0.0; 3];
+    c.step(&meas(&q, &qd), &cart(xd), &mut tau).unwrap();
+    let mut d = model.data();
+    let qdd = dynamics::aba(&model, &mut d, &q, &qd, &tau).unwrap().clone();
+    let jac = dynamics::frame_jacobian(
+        &model,
+        &mut d,
+        &q,
+        model.tip(),
+        dynamics::ReferenceFrame::WorldAligned,
+    )
+    .unwrap()
+    .clone();
+    let jdqd = *dynamics::jacobian_dot_times_qd(&model, &mut d, &q, &qd, model.tip()).unwrap();
+    let x = tip_pose(&model, &q).translation.vector;
+    let xdot = jac.fixed_rows::<3>(0) * DVector::from_column_slice(&qd);
+    let xddot = jac.fixed_rows::<3>(0) * &qdd + jdqd.fixed_rows::<3>(0);
+    for r in 0..3 {
+        let want = xd.acceleration[r] + 15.0 * (xd.velocity[r] - xdot[r]) + 80.0 * (xd.position[r] - x[r]);
+        assert!(
+            (xddot[r] - want).abs() < 1e-7 * (1.0 + want.abs()),
+            "ẍ[{r}] = {} vs {want}",
+            xddot[r]
+        );
+    }
+}
+
+#[test]
+fn resolved_rate_joint_velocity_reproduces_the_task_velocity() {
+    let model = robots::li_han_3dof();
+    let q = [0.4, -0.7, 1.1];
+    let cfg = ResolvedRateConfig {
+        period: 0.001,
+        space: TaskSpace::Position,
+        task_gain: 4.0,
+        damping: 0.0,
+        kp: vec![0.0; 3],
+        kv: vec![1.0; 3],
+        gravity: false,
+        tip: None,
+    };
+    let mut c = ResolvedRate::new(model.clone(), cfg).unwrap();
+    let mut xd = CartesianSample::at_rest(Vector3::new(0.3, 0.2, 0.1));
+    xd.velocity = Vector3::new(0.1, 0.05, -0.1);
+    let mut tau = [0.0; 3];
+    c.step(&meas(&q, &[0.0; 3]), &cart(xd), &mut tau).unwrap();
+    let qdr = DVector::from_column_slice(c.joint_velocity_reference());
+    // With Kv = 1, q̇ = 0 and no gravity the torque is q̇_r itself.
+    assert_close(&tau, qdr.as_slice(), 1e-12, "τ = Kv q̇_r");
+    let mut d = model.data();
+    let jac = dynamics::frame_jacobian(
+        &model,
+        &mut d,
+        &q,
+        model.tip(),
+        dynamics::ReferenceFrame::WorldAligned,
+    )
+    .unwrap()
+    .clone();
+    let v = jac.fixed_rows::<3>(0) * qdr;
+    let x = tip_pose(&model, &q).translation.vector;
+    let want = xd.velocity - 4.0 * (x - xd.position);
+    assert_close(v.as_slice(), want.as_slice(), 1e-9, "J q̇_r");
+}
+
+#[test]
+fn voltage_adapter_delivers_the_inner_torque_through_the_motor() {
+    let model = robots::puma560();
+    let inner = JointPd::with_gravity(0.001, &[50.0; 6], &[5.0; 6], model).unwrap();
+    let motor = MotorParameters {
+        torque_constant: 0.228,
+        back_emf: 0.228,
+        resistance: 1.6,
+        gear_ratio: 62.6,
+        rotor_inertia: 2e-4,
+        viscous: 1.5e-3,
+        coulomb: (0.4, -0.43),
+    };
+    let mut c =
+        VoltageAdapter::new(inner, vec![motor; 6], InverseMotorTerms::default(), f64::INFINITY).unwrap();
+    assert_eq!(c.output_kind(), Actuation::Voltage);
+    let qd = [0.1, -0.2, 0.0, 0.3, 0.0, -0.1];
+    let mut js = JointSample::zeros(6);
+    js.q = DVector::from_column_slice(&[0.35, -0.5, 0.8, 0.5, -0.4, 0.6]);
+    let r = Reference {
+        joint: Some(js),
+        cartesian: None,
+    };
+    let mut v = [0.0; 6];
+    c.step(&meas(&Q6, &qd), &r, &mut v).unwrap();
+    let tau = c.last_torque().to_vec();
+    for j in 0..6 {
+        let delivered = motor.joint_torque(v[j], qd[j], 0.0);
+        assert!(
+            (delivered - tau[j]).abs() < 1e-9 * (1.0 + tau[j].abs()),
+            "joint {j}"
+        );
+    }
+    assert!(VoltageAdapter::new(
+        SisoStc::new(6, SisoStcConfig::guarded(0.016, 6)).unwrap(),
+        vec![motor; 6],
+        InverseMotorTerms::default(),
+        40.0
+    )
+    .is_err());
+}
+
+#[test]
+fn koivo_guo_law_closed_form() {
+    // (24) with ε = b̂⁰²: u = e / (2 b̂⁰).
+    assert_eq!(koivo_guo_law(0.5, 0.25, 2.0), Some(2.0));
+    assert_eq!(koivo_guo_law(0.5, 0.0, 2.0), Some(4.0));
+    assert_eq!(koivo_guo_law(0.0, 1.0, 2.0), Some(0.0));
+    assert_eq!(koivo_guo_law(0.0, 0.0, 2.0), None);
+    assert_eq!(koivo_guo_law(f64::NAN, 0.0, 2.0), None);
+}
+
+/// v(k) = a² v(k−2) + b⁰ u(k−1) + b¹ u(k−2) + h, noise-free, started
+/// from the true parameters with ε = 0: the law is deadbeat, so the
+/// velocity equals the reference one sample after it is asked for.
+#[test]
+fn siso_stc_with_true_parameters_is_deadbeat_on_its_own_model() {
+    let (a2, b0, b1, h) = (0.6, 0.08, 0.03, -0.05);
+    let t = 0.01;
+    let cfg = SisoStcConfig {
+        initial_estimate: [a2, b0, b1, h],
+        initial_covariance: 1e-12,
+        epsilon: EpsilonPolicy::Zero,
+        position_gain: 0.0,
+        voltage_limit: f64::INFINITY,
+        forgetting: 1.0,
+        b0_floor: None,
+        ..SisoStcConfig::guarded(t, 1)
+    };
+    let mut c = SisoStc::new(1, cfg).unwrap();
+    let (mut v, mut v1, mut u1, mut y) = (0.0, 0.0, 0.0, 0.0);
+    let mut cmd = [0.0];
+    let vref = |k: usize| 0.5 * (k as f64 * 0.05).sin();
+    for k in 0..200 {
+        let mut js = JointSample::zeros(1);
+        // v_d(k+1) ≈ q̇_d(k) + T q̈_d(k): give the exact next value via q̈.
+        js.qd[0] = vref(k);
+        js.qdd[0] = (vref(k + 1) - vref(k)) / t;
+        let r = Reference {
+            joint: Some(js),
+            cartesian: None,
+        };
+        c.step(&meas(&[y], &[v]), &r, &mut cmd).unwrap();
+        if k >= 1 {
+            assert!((v - vref(k)).abs() < 1e-9, "k = {k}: v = {v}, v* = {}", vref(k));
+        }
+        let u = cmd[0];
+        let vn = a2 * v1 + b0 * u + b1 * u1 + h;
+        v1 = v;
+        u1 = u;
+        v = vn;
+        y += t * v;
+    }
+}
+
+#[test]
+fn paper_literal_stc_stops_at_zero_over_zero_with_a_typed_error() {
+    let mut c = SisoStc::new(2, SisoStcConfig::paper_literal(0.016, 2)).unwrap();
+    let r = Reference {
+        joint: Some(JointSample::zeros(2)),
+        cartesian: None,
+    };
+    let mut u = [0.0; 2];
+    let e = c.step(&meas(&[0.0, 0.0], &[0.0, 0.0]), &r, &mut u).unwrap_err();
+    assert!(matches!(e, ControlError::DegenerateLaw { joint: 0, .. }), "{e}");
+    // The documented fallback: u = 0 and a count.
+    let cfg = SisoStcConfig {
+        on_degenerate: DegeneratePolicy::ZeroCommand,
+        ..SisoStcConfig::paper_literal(0.016, 2)
+    };
+    let mut c = SisoStc::new(2, cfg).unwrap();
+    c.step(&meas(&[0.0, 0.0], &[0.0, 0.0]), &r, &mut u).unwrap();
+    assert_eq!(u, [0.0, 0.0]);
+    assert_eq!(c.degenerate_steps(), 2);
+    // The block form hits the same 0/0 with B̂₀ = 0.
+    let mut b = BlockStc::new(BlockStcConfig::paper_literal(0.016)).unwrap();
+    let r6 = Reference {
+        joint: Some(JointSample::zeros(6)),
+        cartesian: None,
+    };
+    let mut u6 = [0.0; 6];
+    assert!(matches!(
+        b.step(&meas(&[0.0; 6], &[0.0; 6]), &r6, &mut u6),
+        Err(ControlError::DegenerateLaw { .. })
+    ));
+}
+
+#[test]
+fn constructors_reject_bad_settings() {
+    let model = robots::puma560();
+    let bad_gain = LiHanController::new(
+        model.clone(),
+        LiHanConfig::position(0.001, LiHanGain::Constant(-1.0), vec![1.0; 6]),
+    );
+    assert!(matches!(bad_gain, Err(ControlError::InvalidParameter { .. })));
+    let nan_damp = LiHanController::new(
+        model.clone(),
+        LiHanConfig::position(0.001, LiHanGain::Constant(1.0), vec![f64::NAN; 6]),
+    );
+    assert!(matches!(nan_damp, Err(ControlError::InvalidParameter { .. })));
+    let short = LiHanController::new(
+        model.clone(),
+        LiHanConfig::position(0.001, LiHanGain::Constant(1.0), vec![1.0; 5]),
+    );
+    assert!(matches!(
+        short,
+        Err(ControlError::DimensionMismatch {
+            expected: 6,
+            got: 5,
+            ..
+        })
+    ));
+    let no_tip = LiHanController::new(
+        model.clone(),
+        LiHanConfig {
+            tip: Some(10_000),
+            ..LiHanConfig::position(0.001, LiHanGain::Constant(1.0), vec![1.0; 6])
+        },
+    );
+    assert!(matches!(
+        no_tip,
+        Err(ControlError::MissingTipFrame { frame: Some(10_000) })
+    ));
+    let wrong_gravity = LiHanController::new(
+        model.clone(),
+        LiHanConfig {
+            gravity: GravityCompensation::Model(Box::new(robots::li_han_3dof())),
+            ..LiHanConfig::position(0.001, LiHanGain::Constant(1.0), vec![1.0; 6])
+        },
+    );
+    assert!(matches!(
+        wrong_gravity,
+        Err(ControlError::DimensionMismatch { .. })
+    ));
+    assert!(JointPd::new(0.0, &[1.0], &[1.0]).is_err());
+    assert!(JointPd::new(0.001, &[1.0, 2.0], &[1.0]).is_err());
+    assert!(JointPd::with_gravity(0.001, &[1.0; 3], &[1.0; 3], model.clone()).is_err());
+    assert!(ComputedTorque::new(model.clone(), 0.001, &[-1.0; 6], &[1.0; 6]).is_err());
+    let osc = OperationalSpaceConfig {
+        period: 0.001,
+        space: TaskSpace::Pose,
+        kp: f64::INFINITY,
+        kv: 1.0,
+        damping: 0.0,
+        null_damping: 0.0,
+        tip: None,
+    };
+    assert!(OperationalSpace::new(model.clone(), osc).is_err());
+    let mut stc = SisoStcConfig::guarded(0.016, 6);
+    stc.b0_sign[2] = 0.5;
+    assert!(SisoStc::new(6, stc).is_err());
+    assert!(SisoStc::new(6, SisoStcConfig::guarded(0.016, 5)).is_err());
+    let mut stc = SisoStcConfig::guarded(0.016, 6);
+    stc.forgetting = 1.5;
+    assert!(SisoStc::new(6, stc).is_err());
+    let mut blk = BlockStcConfig::guarded(0.016);
+    blk.groups = vec![vec![0, 1, 2], vec![2, 4, 5]];
+    assert!(BlockStc::new(blk).is_err());
+}
+
+#[test]
+fn steps_report_bad_input_instead_of_nan() {
+    let model = robots::puma560();
+    let mut c = LiHanController::new(
+        model.clone(),
+        LiHanConfig {
+            space: TaskSpace::Pose,
+            ..LiHanConfig::position(0.001, LiHanGain::Constant(1.0), vec![1.0; 6])
+        },
+    )
+    .unwrap();
+    let mut tau = [0.0; 6];
+    let at_rest = CartesianSample::at_rest(Vector3::new(0.4, 0.0, 0.2));
+    let e = c
+        .step(&meas(&Q6, &[0.0; 6]), &cart(at_rest), &mut tau)
+        .unwrap_err();
+    assert!(matches!(e, ControlError::MissingOrientation { .. }), "{e}");
+    let none = Reference {
+        joint: None,
+        cartesian: None,
+    };
+    assert!(matches!(
+        c.step(&meas(&Q6, &[0.0; 6]), &none, &mut tau),
+        Err(ControlError::MissingReference {
+            needed: ReferenceKind::Cartesian
+        })
+    ));
+    let mut q = Q6;
+    q[4] = f64::NAN;
+    assert!(matches!(
+        c.step(&meas(&q, &[0.0; 6]), &cart(at_rest), &mut tau),
+        Err(ControlError::NonFiniteMeasurement { joint: 4, .. })
+    ));
+    let mut short = [0.0; 5];
+    assert!(c.step(&meas(&Q6, &[0.0; 6]), &cart(at_rest), &mut short).is_err());
+    // Overflowing velocities: an error, never an infinite torque.
+    let mut pd = JointPd::new(0.001, &[1.0; 6], &[1e300; 6]).unwrap();
+    let r = Reference {
+        joint: Some(JointSample::zeros(6)),
+        cartesian: None,
+    };
+    assert!(matches!(
+        pd.step(&meas(&Q6, &[1e300; 6]), &r, &mut tau),
+        Err(ControlError::NonFiniteCommand { .. })
+    ));
+    // Joint controllers name the missing part.
+    assert!(matches!(
+        pd.step(&meas(&Q6, &[0.0; 6]), &none, &mut tau),
+        Err(ControlError::MissingReference {
+            needed: ReferenceKind::Joint
+        })
+    ));
+}
