@@ -1,1 +1,34 @@
-//! armctl-sim (being built).
+//! Simulation of robot manipulators under digital control: plants (rigid
+//! body behind torque sources or voltage-driven DC motors), integrators,
+//! a multi-rate runner with logs and metrics, and TOML scenarios.
+//!
+//! Layering: a [`plant::Plant`] is continuous and stepped at `dt`; an
+//! `armctl_control::Controller` samples every `T = k·dt` and its command is
+//! held (ZOH) between samples; a [`runner::ReferenceSource`] supplies joint
+//! and/or Cartesian references; the [`runner::Runner`] ties them together,
+//! allocation-free per step, and records a [`log::Log`] per controller sample.
+
+// Index loops over joints read like the equations they implement.
+#![allow(clippy::needless_range_loop)]
+
+pub mod drive;
+pub mod error;
+pub mod integrator;
+pub mod log;
+pub mod metrics;
+pub mod plant;
+pub mod reference;
+pub mod rng;
+pub mod runner;
+pub mod scenario;
+pub mod units;
+
+pub use drive::{DcMotor, JointDrive, ReflectedMotor};
+pub use error::SimError;
+pub use integrator::Integrator;
+pub use log::Log;
+pub use metrics::Metrics;
+pub use plant::{Plant, RigidBodyPlant, SensorModel};
+pub use reference::{ReferenceSource, TrajectoryReference};
+pub use rng::Rng;
+pub use runner::{Observer, RunConfig, RunFailure, Runner};

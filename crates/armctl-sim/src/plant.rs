@@ -1,0 +1,476 @@
+//! The [`Plant`] trait (what the runner drives) and [`RigidBodyPlant`]: any
+//! `armctl-dynamics` model behind per-joint drives, integrated with a chosen
+//! method, measured through noisy, optionally quantised sensors.
+
+use crate::drive::{JointDrive, DEFAULT_COULOMB_SMOOTHING};
+use crate::error::{invalid, SimError};
+use crate::integrator::{integrate, Integrator, IntegratorWorkspace, SecondOrderSystem, StepFailure};
+use crate::rng::Rng;
+use armctl_control::{Actuation, Measurement};
+use armctl_dynamics::{self as dyn_, Data, JointType, Model};
+use nalgebra::{DMatrix, Isometry3};
+
+/// A continuous-time plant stepped by the runner under a held input.
+pub trait Plant {
+    /// Number of joints (inputs, positions, velocities).
+    fn dof(&self) -> usize;
+    /// What the input means.
+    fn input_kind(&self) -> Actuation;
+    /// Symmetric input limit of `joint` (N m, N or V; infinite = none).
+    fn input_limit(&self, joint: usize) -> f64;
+    /// Name of `joint` (for logs and errors).
+    fn joint_name(&self, joint: usize) -> &str;
+    /// True if `joint` is prismatic.
+    fn is_prismatic(&self, joint: usize) -> bool;
+    /// Simulated time (s).
+    fn time(&self) -> f64;
+    /// True joint positions.
+    fn q(&self) -> &[f64];
+    /// True joint velocities.
+    fn qd(&self) -> &[f64];
+    /// Sets the state and time (resets integrator memory).
+    fn set_state(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<(), SimError>;
+    /// Advances by `dt` holding `input` (already saturated) constant.
+    fn step(&mut self, input: &[f64], dt: f64) -> Result<(), String>;
+    /// Measured state (sensor noise and quantisation applied) into `out`.
+    fn measure(&mut self, out: &mut Measurement);
+    /// Tip pose of the true state.
+    fn tip_pose(&mut self) -> Isometry3<f64>;
+    /// Tip pose at any configuration (same kinematics as the plant).
+    fn tip_pose_at(&mut self, q: &[f64]) -> Isometry3<f64>;
+    /// Total mechanical energy (rigid body, reflected rotors, gravity), J.
+    fn energy(&mut self) -> f64;
+    /// Joint torques the drives produce for `input` at the current state.
+    fn joint_torques(&self, input: &[f64], out: &mut [f64]);
+    /// Right-hand-side evaluations so far (for overhead measurements).
+    fn evaluations(&self) -> u64 {
+        0
+    }
+}
+
+/// Sensor model: Gaussian noise per joint and optional encoder quantisation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensorModel {
+    /// Position noise σ per joint (rad or m).
+    pub position_sigma: Vec<f64>,
+    /// Velocity noise σ per joint (rad/s or m/s).
+    pub velocity_sigma: Vec<f64>,
+    /// Position quantum per joint (rad or m; 0 = none): measured q is rounded to it.
+    pub position_quantum: Vec<f64>,
+    /// Seed of the noise generator.
+    pub seed: u64,
+}
+
+impl SensorModel {
+    /// Perfect sensors for `n` joints.
+    pub fn perfect(n: usize) -> Self {
+        SensorModel {
+            position_sigma: vec![0.0; n],
+            velocity_sigma: vec![0.0; n],
+            position_quantum: vec![0.0; n],
+            seed: 0,
+        }
+    }
+    /// Koivo–Guo Example 1 noise: σ = 0.005 rad on revolute joints and
+    /// 0.05 in on prismatic ones, on positions and velocities (per second).
+    pub fn koivo_guo(model: &Model, seed: u64) -> Self {
+        let sig: Vec<f64> = model
+            .joints()
+            .iter()
+            .map(|j| match j.joint_type {
+                JointType::Revolute { .. } => 0.005,
+                JointType::Prismatic { .. } => crate::units::inches(0.05),
+            })
+            .collect();
+        SensorModel {
+            position_sigma: sig.clone(),
+            velocity_sigma: sig,
+            position_quantum: vec![0.0; model.nv()],
+            seed,
+        }
+    }
+}
+
+/// The rigid-body equations with drives, as a second-order system under a held input.
+#[derive(Debug, Clone)]
+struct DrivenArm {
+    model: Model,
+    data: Data,
+    drives: Vec<JointDrive>,
+    input: Vec<f64>,
+    tau: Vec<f64>,
+    zeros: Vec<f64>,
+    use_aba: bool,
+    chol: DMatrix<f64>,
+    coulomb_eps: f64,
+}
+
+impl SecondOrderSystem for DrivenArm {
+    fn dim(&self) -> usize {
+        self.drives.len()
+    }
+    fn acceleration(&mut self, q: &[f64], v: &[f64], a: &mut [f64]) -> Result<(), StepFailure> {
+        let n = self.drives.len();
+        for i in 0..n {
+            self.tau[i] = self.drives[i].joint_torque(self.input[i], v[i], self.coulomb_eps);
+        }
+        if self.use_aba {
+            let qdd = dyn_::aba(&self.model, &mut self.data, q, v, &self.tau)
+                .map_err(|e| StepFailure::Dynamics(e.to_string()))?;
+            a.copy_from_slice(qdd.as_slice());
+            return Ok(());
+        }
+        // (M + diag(armature)) q̈ = τ − (C q̇ + g): bias from RNEA at q̈ = 0.
+        let bias = dyn_::rnea(&self.model, &mut self.data, q, v, &self.zeros)
+            .map_err(|e| StepFailure::Dynamics(e.to_string()))?;
+        for i in 0..n {
+            a[i] = self.tau[i] - bias[i];
+        }
+        let m =
+            dyn_::crba(&self.model, &mut self.data, q).map_err(|e| StepFailure::Dynamics(e.to_string()))?;
+        self.chol.copy_from(m);
+        for i in 0..n {
+            self.chol[(i, i)] += self.drives[i].armature;
+        }
+        cholesky_solve_in_place(&mut self.chol, a)
+            .map_err(|_| StepFailure::Dynamics("mass matrix not positive definite".into()))
+    }
+}
+
+/// Solves `A x = b` for symmetric positive-definite `A` in place (A is
+/// overwritten by its Cholesky factor, b by x). Allocation-free.
+pub(crate) fn cholesky_solve_in_place(a: &mut DMatrix<f64>, b: &mut [f64]) -> Result<(), ()> {
+    let n = b.len();
+    for j in 0..n {
+        let mut d = a[(j, j)];
+        for k in 0..j {
+            d -= a[(j, k)] * a[(j, k)];
+        }
+        if d.is_nan() || d <= 0.0 {
+            return Err(());
+        }
+        let d = d.sqrt();
+        a[(j, j)] = d;
+        for i in j + 1..n {
+            let mut s = a[(i, j)];
+            for k in 0..j {
+                s -= a[(i, k)] * a[(j, k)];
+            }
+            a[(i, j)] = s / d;
+        }
+    }
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= a[(i, k)] * b[k];
+        }
+        b[i] = s / a[(i, i)];
+    }
+    for i in (0..n).rev() {
+        let mut s = b[i];
+        for k in i + 1..n {
+            s -= a[(k, i)] * b[k];
+        }
+        b[i] = s / a[(i, i)];
+    }
+    Ok(())
+}
+
+/// Any `armctl-dynamics` model behind per-joint drives.
+#[derive(Debug, Clone)]
+pub struct RigidBodyPlant {
+    arm: DrivenArm,
+    kind: Actuation,
+    integrator: Integrator,
+    ws: IntegratorWorkspace,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    t: f64,
+    sensors: SensorModel,
+    rng: Rng,
+    fk_data: Data,
+    names: Vec<String>,
+    prismatic: Vec<bool>,
+}
+
+impl RigidBodyPlant {
+    /// A plant over `model` (the TRUE arm: payload and perturbations already
+    /// applied) with one drive per joint, all of input kind `kind`.
+    pub fn new(
+        model: Model,
+        drives: Vec<JointDrive>,
+        kind: Actuation,
+        integrator: Integrator,
+        sensors: SensorModel,
+    ) -> Result<Self, SimError> {
+        let n = model.nv();
+        if drives.len() != n {
+            return Err(SimError::DimensionMismatch {
+                what: "drives".into(),
+                expected: n,
+                got: drives.len(),
+            });
+        }
+        for (what, len) in [
+            ("sensors.position_sigma", sensors.position_sigma.len()),
+            ("sensors.velocity_sigma", sensors.velocity_sigma.len()),
+            ("sensors.position_quantum", sensors.position_quantum.len()),
+        ] {
+            if len != n {
+                return Err(SimError::DimensionMismatch {
+                    what: what.into(),
+                    expected: n,
+                    got: len,
+                });
+            }
+        }
+        let names: Vec<String> = model.joints().iter().map(|j| j.name.clone()).collect();
+        for (i, d) in drives.iter().enumerate() {
+            let ok = d.input_gain.is_finite()
+                && d.damping.is_finite()
+                && d.damping >= 0.0
+                && d.armature.is_finite()
+                && d.armature >= 0.0
+                && d.coulomb.0 >= 0.0
+                && d.coulomb.1 >= 0.0
+                && d.limit > 0.0
+                && !d.limit.is_nan();
+            if !ok {
+                return Err(invalid(
+                    format!("drive of joint {i} `{}`", names[i]),
+                    format!("{d:?} is not physical"),
+                ));
+            }
+            if let Some(m) = &d.motor {
+                m.validate(i)
+                    .map_err(|e| invalid(format!("motor of joint {i} `{}`", names[i]), e.to_string()))?;
+            }
+            if kind == Actuation::Voltage && d.motor.is_none() {
+                return Err(invalid(
+                    format!("drive of joint {i} `{}`", names[i]),
+                    "a voltage-driven plant needs a DC motor on every joint",
+                ));
+            }
+            let s = [
+                sensors.position_sigma[i],
+                sensors.velocity_sigma[i],
+                sensors.position_quantum[i],
+            ];
+            if s.iter().any(|x| !(x.is_finite() && *x >= 0.0)) {
+                return Err(invalid(
+                    format!("sensors of joint {i} `{}`", names[i]),
+                    "noise σ and quantum must be finite and ≥ 0",
+                ));
+            }
+        }
+        validate_integrator(&integrator)?;
+        let prismatic = model
+            .joints()
+            .iter()
+            .map(|j| matches!(j.joint_type, JointType::Prismatic { .. }))
+            .collect();
+        let use_aba = drives.iter().all(|d| d.armature == 0.0);
+        let arm = DrivenArm {
+            data: model.data(),
+            drives,
+            input: vec![0.0; n],
+            tau: vec![0.0; n],
+            zeros: vec![0.0; n],
+            use_aba,
+            chol: DMatrix::zeros(n, n),
+            coulomb_eps: DEFAULT_COULOMB_SMOOTHING,
+            model,
+        };
+        Ok(RigidBodyPlant {
+            fk_data: arm.model.data(),
+            rng: Rng::seed_from_u64(sensors.seed),
+            sensors,
+            ws: IntegratorWorkspace::new(n),
+            q: vec![0.0; n],
+            qd: vec![0.0; n],
+            t: 0.0,
+            kind,
+            integrator,
+            arm,
+            names,
+            prismatic,
+        })
+    }
+
+    /// Ideal unlimited torque sources, RK4, perfect sensors: the free arm.
+    pub fn torque_driven(model: Model) -> Result<Self, SimError> {
+        let n = model.nv();
+        let drives = vec![JointDrive::torque(f64::INFINITY); n];
+        Self::new(
+            model,
+            drives,
+            Actuation::Torque,
+            Integrator::Rk4,
+            SensorModel::perfect(n),
+        )
+    }
+
+    /// Sets the velocity scale of the smoothed Coulomb sign (rad/s or m/s, > 0).
+    pub fn with_coulomb_smoothing(mut self, eps: f64) -> Result<Self, SimError> {
+        if !(eps.is_finite() && eps > 0.0) {
+            return Err(invalid(
+                "coulomb_smoothing",
+                format!("must be finite and > 0, got {eps}"),
+            ));
+        }
+        self.arm.coulomb_eps = eps;
+        Ok(self)
+    }
+    /// The true model.
+    pub fn model(&self) -> &Model {
+        &self.arm.model
+    }
+    /// The per-joint drives.
+    pub fn drives(&self) -> &[JointDrive] {
+        &self.arm.drives
+    }
+    /// The integration method.
+    pub fn integrator(&self) -> Integrator {
+        self.integrator
+    }
+}
+
+pub(crate) fn validate_integrator(integrator: &Integrator) -> Result<(), SimError> {
+    if let Integrator::DormandPrince { rtol, atol, h_min } = *integrator {
+        for (name, v) in [("rtol", rtol), ("atol", atol), ("h_min", h_min)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(invalid(
+                    format!("integrator.{name}"),
+                    format!("must be finite and > 0, got {v}"),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+impl Plant for RigidBodyPlant {
+    fn dof(&self) -> usize {
+        self.q.len()
+    }
+    fn input_kind(&self) -> Actuation {
+        self.kind
+    }
+    fn input_limit(&self, joint: usize) -> f64 {
+        self.arm.drives[joint].limit
+    }
+    fn joint_name(&self, joint: usize) -> &str {
+        &self.names[joint]
+    }
+    fn is_prismatic(&self, joint: usize) -> bool {
+        self.prismatic[joint]
+    }
+    fn time(&self) -> f64 {
+        self.t
+    }
+    fn q(&self) -> &[f64] {
+        &self.q
+    }
+    fn qd(&self) -> &[f64] {
+        &self.qd
+    }
+    fn set_state(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<(), SimError> {
+        let n = self.q.len();
+        for (what, len) in [("q", q.len()), ("qd", qd.len())] {
+            if len != n {
+                return Err(SimError::DimensionMismatch {
+                    what: format!("initial {what}"),
+                    expected: n,
+                    got: len,
+                });
+            }
+        }
+        if let Some(i) = q.iter().chain(qd).position(|x| !x.is_finite()) {
+            return Err(invalid("initial state", format!("entry {i} is not finite")));
+        }
+        self.q.copy_from_slice(q);
+        self.qd.copy_from_slice(qd);
+        self.t = t;
+        self.ws.invalidate();
+        Ok(())
+    }
+    fn step(&mut self, input: &[f64], dt: f64) -> Result<(), String> {
+        self.arm.input.copy_from_slice(input);
+        integrate(
+            self.integrator,
+            &mut self.arm,
+            &mut self.ws,
+            &mut self.q,
+            &mut self.qd,
+            dt,
+        )
+        .map_err(|e| e.to_string())?;
+        self.t += dt;
+        Ok(())
+    }
+    fn measure(&mut self, out: &mut Measurement) {
+        out.t = self.t;
+        for i in 0..self.q.len() {
+            let mut q = self.q[i] + self.rng.normal(self.sensors.position_sigma[i]);
+            let quantum = self.sensors.position_quantum[i];
+            if quantum > 0.0 {
+                q = (q / quantum).round() * quantum;
+            }
+            out.q[i] = q;
+            out.qd[i] = self.qd[i] + self.rng.normal(self.sensors.velocity_sigma[i]);
+        }
+    }
+    fn tip_pose(&mut self) -> Isometry3<f64> {
+        let m = &self.arm.model;
+        let _ = dyn_::forward_kinematics(m, &mut self.fk_data, &self.q);
+        dyn_::frame_pose(m, &self.fk_data, m.tip()).unwrap_or_else(|_| Isometry3::identity())
+    }
+    fn tip_pose_at(&mut self, q: &[f64]) -> Isometry3<f64> {
+        let m = &self.arm.model;
+        let _ = dyn_::forward_kinematics(m, &mut self.fk_data, q);
+        dyn_::frame_pose(m, &self.fk_data, m.tip()).unwrap_or_else(|_| Isometry3::identity())
+    }
+    fn energy(&mut self) -> f64 {
+        let m = &self.arm.model;
+        let ke = dyn_::kinetic_energy(m, &mut self.fk_data, &self.q, &self.qd).unwrap_or(f64::NAN);
+        let pe = dyn_::potential_energy(m, &mut self.fk_data, &self.q).unwrap_or(f64::NAN);
+        let rotor: f64 = self
+            .arm
+            .drives
+            .iter()
+            .zip(&self.qd)
+            .map(|(d, v)| 0.5 * d.armature * v * v)
+            .sum();
+        ke + pe + rotor
+    }
+    fn joint_torques(&self, input: &[f64], out: &mut [f64]) {
+        for i in 0..self.q.len() {
+            out[i] = self.arm.drives[i].joint_torque(input[i], self.qd[i], self.arm.coulomb_eps);
+        }
+    }
+    fn evaluations(&self) -> u64 {
+        self.ws.evaluations
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cholesky_solves_spd_system() {
+        let a = DMatrix::from_row_slice(3, 3, &[4.0, 1.0, 0.5, 1.0, 3.0, 0.2, 0.5, 0.2, 2.0]);
+        let x = [1.0, -2.0, 0.5];
+        let mut b = [0.0; 3];
+        for i in 0..3 {
+            b[i] = (0..3).map(|j| a[(i, j)] * x[j]).sum();
+        }
+        let mut f = a.clone();
+        cholesky_solve_in_place(&mut f, &mut b).unwrap();
+        for i in 0..3 {
+            assert!((b[i] - x[i]).abs() < 1e-14);
+        }
+        let mut bad = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
+        assert!(cholesky_solve_in_place(&mut bad, &mut [1.0, 1.0]).is_err());
+    }
+}

@@ -1,0 +1,388 @@
+//! The multi-rate runner: a continuous plant stepped at `dt`, a digital
+//! controller sampled at `T = k·dt` with zero-order hold (and an optional
+//! one-sample computation delay), a reference source, observers, a log.
+//!
+//! Per controller sample `k` (t_k = k T): measure → reference at t_k →
+//! `Controller::step` → saturate to the plant's limits →
+//! `Controller::applied` → log row → integrate `T/dt` plant steps holding
+//! the applied input (with `delay_samples = 1`, the input applied over
+//! [t_k, t_{k+1}) is the one computed at t_{k−1}; zero before the first).
+//! After every plant step the state is checked for divergence.
+//! Nothing on this path allocates (proven by `tests/alloc.rs`).
+
+use crate::error::{invalid, SimError};
+pub use crate::log::{Layout, Log};
+use crate::plant::Plant;
+pub use crate::reference::ReferenceSource;
+use armctl_control::{Controller, Measurement, Reference};
+
+/// Timing and safety settings of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunConfig {
+    /// Plant integration step (s).
+    pub dt: f64,
+    /// Simulated duration (s); samples at t = 0, T, …, ≤ duration.
+    pub duration: f64,
+    /// Computation delay in samples (0 or 1).
+    pub delay_samples: u32,
+    /// Runaway threshold on |q̇| (rad/s or m/s): beyond it the run stops as diverged.
+    pub max_speed: f64,
+    /// Runaway threshold on |q| (rad or m).
+    pub max_position: f64,
+}
+
+impl RunConfig {
+    /// `dt`, `duration`, no delay, runaway at 1000 rad/s or 1e4 rad.
+    pub fn new(dt: f64, duration: f64) -> Self {
+        RunConfig {
+            dt,
+            duration,
+            delay_samples: 0,
+            max_speed: 1e3,
+            max_position: 1e4,
+        }
+    }
+}
+
+/// Number of plant steps per controller period: `T / dt`, which must be a
+/// whole number (to 1e-9 relative) and at least 1.
+pub fn substeps(period: f64, dt: f64) -> Result<usize, SimError> {
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(invalid(
+            "dt",
+            format!("plant step must be finite and > 0, got {dt}"),
+        ));
+    }
+    if !(period.is_finite() && period > 0.0) {
+        return Err(invalid(
+            "period",
+            format!("controller period must be finite and > 0, got {period}"),
+        ));
+    }
+    if dt > period * (1.0 + 1e-9) {
+        return Err(invalid(
+            "dt",
+            format!("plant step {dt} s is longer than the controller period {period} s"),
+        ));
+    }
+    let k = (period / dt).round();
+    if ((k * dt - period) / period).abs() > 1e-9 {
+        return Err(invalid(
+            "period",
+            format!(
+                "controller period {period} s is not a whole multiple of the plant step {dt} s \
+                 (nearest: {} × dt = {} s)",
+                k,
+                k * dt
+            ),
+        ));
+    }
+    Ok(k as usize)
+}
+
+/// Called by the runner as the run proceeds (argmin-style observers). Default: nothing.
+pub trait Observer {
+    /// After sample `k` of `total` was logged (`row` is the log row).
+    fn on_sample(&mut self, _k: usize, _total: usize, _row: &[f64]) {}
+}
+
+/// The do-nothing observer.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoObserver;
+impl Observer for NoObserver {}
+
+/// A failed run: the error and the log up to the failure.
+#[derive(Debug, Clone)]
+pub struct RunFailure {
+    /// What went wrong (time step and joint named).
+    pub error: SimError,
+    /// Rows recorded before the failure.
+    pub log: Log,
+}
+
+impl std::fmt::Display for RunFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} ({} samples logged)", self.error, self.log.len())
+    }
+}
+impl std::error::Error for RunFailure {}
+
+/// Plant + controller + reference, with preallocated buffers.
+pub struct Runner<P, C, R> {
+    /// The plant.
+    pub plant: P,
+    /// The controller.
+    pub controller: C,
+    /// The reference source.
+    pub reference: R,
+    config: RunConfig,
+    substeps: usize,
+    samples: usize,
+    meas: Measurement,
+    refs: Reference,
+    command: Vec<f64>,
+    applied: Vec<f64>,
+    held: Vec<f64>,
+    tau: Vec<f64>,
+    row: Vec<f64>,
+    q0: Vec<f64>,
+    param_names: Vec<String>,
+}
+
+impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
+    /// Checks dimensions, input kinds and timing; the plant's current state is the start.
+    pub fn new(plant: P, controller: C, reference: R, config: RunConfig) -> Result<Self, SimError> {
+        let n = plant.dof();
+        if controller.dof() != n {
+            return Err(SimError::DimensionMismatch {
+                what: format!("controller `{}` joints", controller.name()),
+                expected: n,
+                got: controller.dof(),
+            });
+        }
+        if controller.output_kind() != plant.input_kind() {
+            return Err(SimError::ActuationMismatch {
+                controller: controller.output_kind(),
+                plant: plant.input_kind(),
+            });
+        }
+        if let Some(m) = reference.joint_dof() {
+            if m != n {
+                return Err(SimError::DimensionMismatch {
+                    what: "joint reference".into(),
+                    expected: n,
+                    got: m,
+                });
+            }
+        }
+        match controller.reference_kind() {
+            armctl_control::ReferenceKind::Joint if reference.joint_dof().is_none() => {
+                return Err(invalid(
+                    "reference",
+                    format!("controller `{}` needs a joint reference", controller.name()),
+                ))
+            }
+            armctl_control::ReferenceKind::Cartesian if !reference.has_cartesian() => {
+                return Err(invalid(
+                    "reference",
+                    format!("controller `{}` needs a Cartesian reference", controller.name()),
+                ))
+            }
+            _ => {}
+        }
+        let substeps = substeps(controller.period(), config.dt)?;
+        if !(config.duration.is_finite() && config.duration >= 0.0) {
+            return Err(invalid(
+                "duration",
+                format!("must be finite and ≥ 0, got {}", config.duration),
+            ));
+        }
+        if config.delay_samples > 1 {
+            return Err(invalid("delay_samples", "must be 0 or 1"));
+        }
+        if !(config.max_speed > 0.0 && config.max_position > 0.0) {
+            return Err(invalid("divergence thresholds", "must be > 0"));
+        }
+        let samples = (config.duration / controller.period() + 1e-9).floor() as usize + 1;
+        let param_names = controller.parameter_names();
+        let layout = Layout {
+            n,
+            p: param_names.len(),
+        };
+        Ok(Runner {
+            meas: Measurement::zeros(n),
+            refs: reference.empty(),
+            command: vec![0.0; n],
+            applied: vec![0.0; n],
+            held: vec![0.0; n],
+            tau: vec![0.0; n],
+            row: vec![0.0; layout.width()],
+            q0: plant.q().to_vec(),
+            param_names,
+            plant,
+            controller,
+            reference,
+            config,
+            substeps,
+            samples,
+        })
+    }
+
+    /// Number of controller samples the run will log.
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+    /// Plant steps per controller sample.
+    pub fn substeps(&self) -> usize {
+        self.substeps
+    }
+    /// The run settings.
+    pub fn config(&self) -> &RunConfig {
+        &self.config
+    }
+
+    /// An empty log sized for this run (allocates; call before [`Runner::run_into`]).
+    pub fn new_log(&self) -> Log {
+        let n = self.plant.dof();
+        let mut log = Log::new(
+            (0..n).map(|i| self.plant.joint_name(i).to_string()).collect(),
+            (0..n).map(|i| self.plant.is_prismatic(i)).collect(),
+            &self.param_names,
+            self.controller.name().to_string(),
+            self.controller.period(),
+            self.samples,
+        );
+        log.cartesian_reference = self.reference.has_cartesian();
+        log.joint_reference = self.reference.joint_dof().is_some();
+        log
+    }
+
+    /// Runs from the plant's current state; the log or the failure with the partial log.
+    pub fn run(&mut self) -> Result<Log, Box<RunFailure>> {
+        self.run_observed(&mut NoObserver)
+    }
+
+    /// [`Runner::run`] with an observer.
+    pub fn run_observed<O: Observer>(&mut self, observer: &mut O) -> Result<Log, Box<RunFailure>> {
+        let mut log = self.new_log();
+        match self.run_into(&mut log, observer) {
+            Ok(()) => Ok(log),
+            Err(error) => Err(Box::new(RunFailure { error, log })),
+        }
+    }
+
+    /// The allocation-free core: appends rows to `log` (from [`Runner::new_log`]).
+    pub fn run_into<O: Observer>(&mut self, log: &mut Log, observer: &mut O) -> Result<(), SimError> {
+        let n = self.plant.dof();
+        let l = log.layout;
+        let period = self.controller.period();
+        let dt = self.config.dt;
+        let t_start = self.plant.time();
+        self.held.fill(0.0);
+        let mut step_index: u64 = 0;
+        for k in 0..self.samples {
+            let t = t_start + k as f64 * period;
+            self.plant.measure(&mut self.meas);
+            self.meas.t = t;
+            self.reference.fill(t - t_start, &mut self.refs);
+            let result = self.controller.step(&self.meas, &self.refs, &mut self.command);
+            if let Err(e) = result {
+                return Err(SimError::Control {
+                    t,
+                    sample: k as u64,
+                    message: e.to_string(),
+                });
+            }
+            for i in 0..n {
+                let lim = self.plant.input_limit(i);
+                let u = self.command[i];
+                if !u.is_finite() {
+                    return Err(SimError::Control {
+                        t,
+                        sample: k as u64,
+                        message: format!(
+                            "non-finite command {u} for joint {i} `{}`",
+                            self.plant.joint_name(i)
+                        ),
+                    });
+                }
+                self.applied[i] = u.clamp(-lim, lim);
+            }
+            self.controller.applied(&self.applied);
+            // The input over [t_k, t_k+1).
+            if self.config.delay_samples == 0 {
+                self.held.copy_from_slice(&self.applied);
+            }
+            self.record(t, &l);
+            log.push_row(&self.row);
+            observer.on_sample(k, self.samples, &self.row);
+            if k + 1 == self.samples {
+                break;
+            }
+            for _ in 0..self.substeps {
+                let t_step = self.plant.time();
+                if let Err(message) = self.plant.step(&self.held, dt) {
+                    return Err(SimError::Dynamics {
+                        t: t_step,
+                        step: step_index,
+                        message,
+                    });
+                }
+                step_index += 1;
+                self.check_state(step_index)?;
+            }
+            if self.config.delay_samples == 1 {
+                self.held.copy_from_slice(&self.applied);
+            }
+        }
+        Ok(())
+    }
+
+    fn check_state(&self, step: u64) -> Result<(), SimError> {
+        let q = self.plant.q();
+        let qd = self.plant.qd();
+        for i in 0..q.len() {
+            let (what, value) = if !q[i].is_finite() {
+                ("non-finite position", q[i])
+            } else if !qd[i].is_finite() {
+                ("non-finite velocity", qd[i])
+            } else if qd[i].abs() > self.config.max_speed {
+                ("speed above the runaway threshold", qd[i])
+            } else if q[i].abs() > self.config.max_position {
+                ("position above the runaway threshold", q[i])
+            } else {
+                continue;
+            };
+            return Err(SimError::Diverged {
+                t: self.plant.time(),
+                step,
+                joint: i,
+                joint_name: self.plant.joint_name(i).to_string(),
+                what: what.to_string(),
+                value,
+            });
+        }
+        Ok(())
+    }
+
+    fn record(&mut self, t: f64, l: &Layout) {
+        let n = l.n;
+        let row = &mut self.row;
+        row[Layout::T] = t;
+        row[l.q()..l.q() + n].copy_from_slice(self.plant.q());
+        row[l.qd()..l.qd() + n].copy_from_slice(self.plant.qd());
+        row[l.qm()..l.qm() + n].copy_from_slice(self.meas.q.as_slice());
+        row[l.qdm()..l.qdm() + n].copy_from_slice(self.meas.qd.as_slice());
+        match &self.refs.joint {
+            Some(j) => {
+                row[l.qref()..l.qref() + n].copy_from_slice(j.q.as_slice());
+                row[l.qdref()..l.qdref() + n].copy_from_slice(j.qd.as_slice());
+            }
+            None => {
+                // no joint reference: errors are measured from the start pose
+                row[l.qref()..l.qref() + n].copy_from_slice(&self.q0);
+                row[l.qdref()..l.qdref() + n].fill(0.0);
+            }
+        }
+        let tip = self.plant.tip_pose();
+        let p = tip.translation.vector;
+        let r = tip.rotation;
+        let tp = l.tip();
+        row[tp..tp + 7].copy_from_slice(&[p.x, p.y, p.z, r.w, r.i, r.j, r.k]);
+        let pref = match (&self.refs.cartesian, &self.refs.joint) {
+            (Some(c), _) => c.position,
+            (None, Some(j)) => self.plant.tip_pose_at(j.q.as_slice()).translation.vector,
+            (None, None) => self.plant.tip_pose_at(&self.q0).translation.vector,
+        };
+        let tr = l.tipref();
+        let row = &mut self.row;
+        row[tr..tr + 3].copy_from_slice(&[pref.x, pref.y, pref.z]);
+        row[l.u()..l.u() + n].copy_from_slice(&self.command);
+        row[l.ua()..l.ua() + n].copy_from_slice(&self.applied);
+        self.plant.joint_torques(&self.held, &mut self.tau);
+        let row = &mut self.row;
+        row[l.tau()..l.tau() + n].copy_from_slice(&self.tau);
+        row[l.energy()] = self.plant.energy();
+        self.controller.parameters(&mut self.row[l.params()..]);
+    }
+}
