@@ -32,20 +32,35 @@
 // true for NaN, which is exactly what the breakdown checks must catch.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
+#[cfg(feature = "std")]
+mod batch;
 mod common;
 mod error;
 mod guards;
 mod linalg;
+mod multi;
 mod report;
 mod rls;
+#[cfg(feature = "std")]
+mod structured;
 mod ud;
 
+#[cfg(feature = "std")]
+pub use batch::{BatchLeastSquares, BatchMethod, BatchOptions, BatchSolution};
 pub use error::EstimationError;
 pub use guards::{Forgetting, Guards, ParamBound, ResetPolicy, TraceCeiling};
+#[cfg(feature = "std")]
+pub use multi::DynMultiRls;
+pub use multi::{FixedMultiRls, MultiOutputEstimator, MultiRls};
 pub use report::{EstimatorStats, SkipReason, UpdateReport, UpdateStatus};
 #[cfg(feature = "std")]
 pub use rls::DynRls;
 pub use rls::{FixedRls, Rls};
+#[cfg(feature = "std")]
+pub use structured::{
+    koivo_guo_block_selection, StructuredRls, KOIVO_GUO_BLOCK_OUTPUTS, KOIVO_GUO_BLOCK_PARAMS_PER_OUTPUT,
+    KOIVO_GUO_BLOCK_REGRESSORS,
+};
 #[cfg(feature = "std")]
 pub use ud::DynUdRls;
 pub use ud::{FixedUdRls, UdRls};
