@@ -14,6 +14,7 @@
 
 pub mod experiments;
 pub mod figures;
+pub mod gains;
 pub mod model;
 pub mod progress;
 pub mod report;

@@ -10,12 +10,14 @@ cargo xtask — armctl project automation
 USAGE:
     cargo xtask reproduce [--quick] [--out DIR] [--only ID...] [--jobs N] [--no-progress]
     cargo xtask list
+    cargo xtask gains
 
 reproduce  runs both papers' experiments and writes REPORT.md, summary.json,
            figures/ and logs/ to DIR (default target/reproduce). Exit status 1
            if any experiment could not run (a claim that is not met is
            reported as FAIL, not an error); 2 on bad usage or unwritable output.
-list       prints the experiment ids.";
+list       prints the experiment ids.
+gains      prints the scenario gains by the rules of xtask/src/gains.rs.";
 
 fn parse(args: &[String]) -> Result<xtask::Options, String> {
     let mut opts = xtask::Options::new();
@@ -56,6 +58,19 @@ fn parse(args: &[String]) -> Result<xtask::Options, String> {
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
+        Some("gains") => match xtask::gains::scenario_gains() {
+            Ok(rows) => {
+                for (file, key, values) in rows {
+                    let v: Vec<String> = values.iter().map(|x| xtask::gains::format3(*x)).collect();
+                    println!("{file}: {key} = [{}]", v.join(", "));
+                }
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("xtask: error: {e}");
+                ExitCode::FAILURE
+            }
+        },
         Some("list") => {
             for id in xtask::experiment_ids() {
                 println!("{id}");
