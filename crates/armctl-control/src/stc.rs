@@ -27,7 +27,9 @@
 
 use crate::interface::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
 use crate::util;
-use armctl_estimation::{DynRls, FixedRls, Guards, ParamBound, RecursiveEstimator};
+use armctl_estimation::{
+    DynRls, FixedRls, Guards, MultiOutputEstimator, ParamBound, RecursiveEstimator, StructuredRls,
+};
 use armctl_trajectory::JointSample;
 
 /// The input weight ε of the SISO cost (23).
@@ -582,10 +584,11 @@ impl BlockStcConfig {
 /// v(k) = A₂ v(k−2) + B₀ u(k−1) + B₁ u(k−2) + h + e(k) with A₂ a full m×m
 /// block and B₀, B₁ diagonal; no coupling between groups.
 ///
-/// Output j of a group is identified by its own RLS over the regressor
-/// [v_group(k−2); uⱼ(k−1); uⱼ(k−2); 1] (m + 3 entries): row j of Â₂, b̂⁰ⱼ,
-/// b̂¹ⱼ, ĥⱼ. This is (26)–(28) with the structural zeros of (25) and the
-/// diagonal B's fixed at zero by construction (never estimated): 6 free
+/// Identification: `armctl_estimation::StructuredRls` over the full
+/// regressor φ(k−1) = [v(k−2); u(k−1); u(k−2); 1] (3n + 1 entries, (28));
+/// output j regresses on its subset [v_group(k−2); uⱼ(k−1); uⱼ(k−2); 1]
+/// (m + 3 entries): row j of Â₂, b̂⁰ⱼ, b̂¹ⱼ, ĥⱼ. The structural zeros of (25)
+/// and of the diagonal B's stay exactly zero (never estimated): 6 free
 /// parameters per output, 36 for the paper's 6 joints (27). Since B̂₀ and R
 /// are diagonal, (30) u* = [B̂₀² + R]⁻¹ B̂₀ [v* − Â₂ v(k−1) − B̂₁ u(k−1) − ĥ]
 /// is evaluated per row without a matrix inverse.
@@ -594,8 +597,8 @@ pub struct BlockStc {
     cfg: BlockStcConfig,
     /// Group and position within the group, per joint.
     membership: Vec<(usize, usize)>,
-    estimators: Vec<DynRls>,
-    initial: Vec<DynRls>,
+    estimator: StructuredRls<DynRls>,
+    initial: StructuredRls<DynRls>,
     history: Vec<History>,
     b0_prev: Vec<f64>,
     group_weight: Vec<f64>,
@@ -651,11 +654,11 @@ impl BlockStc {
                 membership[j] = (g, pos);
             }
         }
-        let mut estimators = Vec::with_capacity(n);
-        let max_group = config.groups.iter().map(Vec::len).max().unwrap_or(0);
+        let mut outputs = Vec::with_capacity(n);
         for j in 0..n {
             let (g, pos) = membership[j];
-            let m = config.groups[g].len();
+            let group = &config.groups[g];
+            let m = group.len();
             let mut theta = vec![0.0; m + 3];
             theta[pos] = config.initial_a2;
             theta[m] = config.initial_b0 * config.b0_sign[j];
@@ -673,18 +676,29 @@ impl BlockStc {
                 est.set_bound(m, floor_bound(config.b0_sign[j], f.floor))
                     .map_err(estimation_error(f64::NAN, j))?;
             }
-            estimators.push(est);
+            // Koivo–Guo (28) subset: v_group(k−2), uⱼ(k−1), uⱼ(k−2), 1.
+            let mut selection: Vec<usize> = group.clone();
+            selection.extend([n + j, 2 * n + j, 3 * n]);
+            outputs.push((selection, est));
         }
+        let estimator =
+            StructuredRls::new(3 * n + 1, outputs).map_err(|e| ControlError::InvalidParameter {
+                name: "groups".to_string(),
+                reason: e.to_string(),
+            })?;
         let b0_prev = (0..n)
-            .map(|j| estimators[j].parameters()[config.groups[membership[j].0].len()])
+            .map(|j| {
+                let m = config.groups[membership[j].0].len();
+                estimator.output(j).map_or(0.0, |e| e.parameters()[m])
+            })
             .collect();
         Ok(BlockStc {
-            initial: estimators.clone(),
-            estimators,
+            initial: estimator.clone(),
+            estimator,
             history: vec![History::default(); n],
             b0_prev,
             group_weight: vec![0.0; config.groups.len()],
-            regressor: vec![0.0; max_group + 3],
+            regressor: vec![0.0; 3 * n + 1],
             samples: 0,
             degenerate: 0,
             membership,
@@ -695,7 +709,13 @@ impl BlockStc {
 
     /// Row j of Â₂ (group-local columns), b̂⁰ⱼ, b̂¹ⱼ, ĥⱼ as one slice.
     pub fn estimate(&self, j: usize) -> Option<&[f64]> {
-        self.estimators.get(j).map(|e| e.parameters())
+        self.estimator.output(j).map(|e| e.parameters())
+    }
+
+    /// The structured estimator: Θ̂ (3n+1 × n, structural zeros exact) via
+    /// `MultiOutputEstimator::parameters`, per-output covariances and stats.
+    pub fn estimator(&self) -> &StructuredRls<DynRls> {
+        &self.estimator
     }
 
     /// Samples where (30) was 0/0 and [`DegeneratePolicy::ZeroCommand`] applied.
@@ -725,10 +745,10 @@ impl Controller for BlockStc {
         Actuation::Voltage
     }
     fn reset(&mut self) {
-        self.estimators.clone_from(&self.initial);
+        self.estimator.clone_from(&self.initial);
         self.history.iter_mut().for_each(|h| *h = History::default());
         for j in 0..self.n {
-            self.b0_prev[j] = self.estimators[j].parameters()[self.b0_index(j)];
+            self.b0_prev[j] = self.estimate(j).map_or(0.0, |p| p[self.b0_index(j)]);
         }
         self.samples = 0;
         self.degenerate = 0;
@@ -755,22 +775,18 @@ impl Controller for BlockStc {
                 };
             }
         }
-        // 1. Koivo–Guo (26)–(28): one structured regression per output.
+        // 1. Koivo–Guo (26)–(28): φ(k−1) = [v(k−2); u(k−1); u(k−2); 1], target v(k).
         if self.samples >= 2 {
             for j in 0..n {
-                let (g, _) = self.membership[j];
-                let group = &self.cfg.groups[g];
-                let mg = group.len();
-                for (c, &l) in group.iter().enumerate() {
-                    self.regressor[c] = self.history[l].v2;
-                }
-                self.regressor[mg] = self.history[j].u1;
-                self.regressor[mg + 1] = self.history[j].u2;
-                self.regressor[mg + 2] = 1.0;
-                self.estimators[j]
-                    .update(&self.regressor[..mg + 3], m.qd[j])
-                    .map_err(estimation_error(t, j))?;
+                let h = &self.history[j];
+                self.regressor[j] = h.v2;
+                self.regressor[n + j] = h.u1;
+                self.regressor[2 * n + j] = h.u2;
             }
+            self.regressor[3 * n] = 1.0;
+            self.estimator
+                .update(&self.regressor, m.qd.as_slice())
+                .map_err(estimation_error(t, 0))?;
         }
         // 2. R of (29) per group, from b̂⁰(k−1).
         for (g, group) in self.cfg.groups.iter().enumerate() {
@@ -786,7 +802,10 @@ impl Controller for BlockStc {
             let (g, _) = self.membership[j];
             let group = &self.cfg.groups[g];
             let mg = group.len();
-            let theta = self.estimators[j].parameters();
+            let Some(est) = self.estimator.output(j) else {
+                return Err(ControlError::Other(format!("no estimator for joint {j}")));
+            };
+            let theta = est.parameters();
             if theta.iter().any(|x| !x.is_finite()) {
                 return Err(ControlError::NonFiniteCommand { t, joint: j });
             }
@@ -879,7 +898,7 @@ impl Controller for BlockStc {
     }
     fn parameters(&self, out: &mut [f64]) {
         let mut i = 0;
-        for e in &self.estimators {
+        for e in (0..self.n).filter_map(|j| self.estimator.output(j)) {
             for &p in e.parameters() {
                 if i < out.len() {
                     out[i] = p;

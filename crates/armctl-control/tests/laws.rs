@@ -484,3 +484,84 @@ fn steps_report_bad_input_instead_of_nan() {
         })
     ));
 }
+
+/// Block STC with singleton groups and R = diag(b̂⁰ⱼ²) is the SISO STC with
+/// ε = b̂⁰²: the two implementations (fixed-size RLS vs the structured
+/// estimator) agree sample by sample.
+#[test]
+fn block_stc_with_singleton_groups_equals_the_siso_stc() {
+    let t = 0.016;
+    let mut siso = SisoStc::new(3, SisoStcConfig::guarded(t, 3)).unwrap();
+    let block_cfg = BlockStcConfig {
+        groups: vec![vec![0], vec![1], vec![2]],
+        b0_sign: vec![1.0; 3],
+        weight: BlockWeight::PerJointSquared,
+        ..BlockStcConfig::guarded(t)
+    };
+    let mut block = BlockStc::new(block_cfg).unwrap();
+    let (mut us, mut ub) = ([0.0; 3], [0.0; 3]);
+    let (mut q, mut qd) = ([0.0f64; 3], [0.0f64; 3]);
+    for k in 0..400 {
+        let mut js = JointSample::zeros(3);
+        for j in 0..3 {
+            js.q[j] = 0.5 * ((k as f64) * 0.02 + j as f64).sin();
+            js.qd[j] = 0.5 * 0.02 / t * ((k as f64) * 0.02 + j as f64).cos();
+        }
+        let r = Reference {
+            joint: Some(js),
+            cartesian: None,
+        };
+        let m = meas(&q, &qd);
+        siso.step(&m, &r, &mut us).unwrap();
+        block.step(&m, &r, &mut ub).unwrap();
+        for j in 0..3 {
+            assert!(
+                (us[j] - ub[j]).abs() < 1e-7 * (1.0 + us[j].abs()),
+                "k = {k}, joint {j}: {} vs {}",
+                us[j],
+                ub[j]
+            );
+            // a simple first-order velocity plant per joint
+            qd[j] = 0.7 * qd[j] + 0.05 * us[j] + 0.01 * (j as f64);
+            q[j] += t * qd[j];
+        }
+    }
+}
+
+/// The structured estimator keeps the structural zeros of (25) exactly zero
+/// and estimates 36 free parameters for the paper's 6 joints (27).
+#[test]
+fn block_stc_structural_zeros_stay_zero() {
+    use armctl_estimation::MultiOutputEstimator;
+    let mut c = BlockStc::new(BlockStcConfig::guarded(0.016)).unwrap();
+    let mut u = [0.0; 6];
+    for k in 0..200 {
+        let q: Vec<f64> = (0..6).map(|j| 0.1 * ((k + j) as f64 * 0.1).sin()).collect();
+        let qd: Vec<f64> = (0..6)
+            .map(|j| 0.3 * ((k * (j + 1)) as f64 * 0.05).cos())
+            .collect();
+        let mut js = JointSample::zeros(6);
+        js.q = DVector::from_element(6, 0.2);
+        let r = Reference {
+            joint: Some(js),
+            cartesian: None,
+        };
+        c.step(&meas(&q, &qd), &r, &mut u).unwrap();
+    }
+    let est = c.estimator();
+    assert_eq!(est.n_free_parameters(), 36);
+    let theta = MultiOutputEstimator::parameters(est);
+    let rows = 19;
+    for j in 0..6 {
+        let sel = est.selection(j).unwrap();
+        for r in 0..rows {
+            let v = theta[j * rows + r];
+            if !sel.contains(&r) {
+                assert_eq!(v, 0.0, "Θ̂[{r}, {j}] must be a structural zero");
+            }
+        }
+        // the other group's velocities are never in the selection
+        let other = if j < 3 { 3..6 } else { 0..3 };
+        assert!(other.clone().all(|l| !sel.contains(&l)));
+    }
+}
