@@ -156,3 +156,81 @@ impl JointDrive {
 pub const PUMA560_TORQUE_CONSTANT: [f64; 6] = [0.2611, 0.2282, 0.2375, 0.0749, 0.0707, 0.0660];
 /// See [`PUMA560_TORQUE_CONSTANT`].
 pub const PUMA560_RESISTANCE: [f64; 6] = [2.1, 2.1, 2.1, 6.7, 6.7, 6.7];
+
+/// Motor presets by name, one [`DcMotor`] per joint.
+pub mod presets {
+    use super::{DcMotor, PUMA560_RESISTANCE, PUMA560_TORQUE_CONSTANT};
+    use armctl_dynamics::robots;
+
+    /// PUMA 560: RTB's `Jm`, `B`, `Tc` and |G| (`puma560_drives()`), with
+    /// the K_t, R of [`PUMA560_TORQUE_CONSTANT`] and K_e = K_t.
+    pub fn puma560() -> Vec<DcMotor> {
+        robots::puma560_drives()
+            .iter()
+            .enumerate()
+            .map(|(i, d)| {
+                let flip = d.gear_ratio < 0.0;
+                DcMotor {
+                    torque_constant: PUMA560_TORQUE_CONSTANT[i],
+                    back_emf: PUMA560_TORQUE_CONSTANT[i],
+                    resistance: PUMA560_RESISTANCE[i],
+                    gear_ratio: d.gear_ratio.abs(),
+                    rotor_inertia: d.rotor_inertia,
+                    viscous: d.viscous,
+                    // a reversed motor sees the joint's positive motion as negative
+                    coulomb: if flip {
+                        (-d.coulomb.1, -d.coulomb.0)
+                    } else {
+                        d.coulomb
+                    },
+                }
+            })
+            .collect()
+    }
+
+    /// Stanford arm drives, sized so that ±40 V covers about 1.5× the peak
+    /// voltage the Koivo–Guo line move demands (`docs/sim.md`, derived by
+    /// `examples/stanford_drive_sizing.rs`). Joint 3 (prismatic) has its gear
+    /// ratio in motor rad per joint metre.
+    pub fn stanford() -> Vec<DcMotor> {
+        let m = |kt: f64, r: f64, g: f64, jm: f64, b: f64, tc: f64| DcMotor {
+            torque_constant: kt,
+            back_emf: kt,
+            resistance: r,
+            gear_ratio: g,
+            rotor_inertia: jm,
+            viscous: b,
+            coulomb: (tc, -tc),
+        };
+        STANFORD_TABLE
+            .iter()
+            .map(|r| m(r[0], r[1], r[2], r[3], r[4], r[5]))
+            .collect()
+    }
+
+    /// `[K_t = K_e, R, G, J_m, B_m, T_c]` per Stanford joint (SI; see [`stanford`]).
+    pub const STANFORD_TABLE: [[f64; 6]; 6] = [
+        [0.2, 1.0, 4.0, 2.0e-4, 1.0e-3, 0.02],
+        [0.2, 1.0, 8.0, 2.0e-4, 1.0e-3, 0.02],
+        [0.2, 1.0, 30.0, 2.0e-4, 1.0e-3, 0.02],
+        [0.05, 2.0, 10.0, 3.3e-5, 1.0e-4, 0.005],
+        [0.05, 2.0, 10.0, 3.3e-5, 1.0e-4, 0.005],
+        [0.05, 2.0, 10.0, 3.3e-5, 1.0e-4, 0.005],
+    ];
+
+    /// A preset by name for an `n`-joint robot.
+    pub fn by_name(name: &str, n: usize) -> Result<Vec<DcMotor>, String> {
+        let v = match name {
+            "puma560" => puma560(),
+            "stanford" => stanford(),
+            other => return Err(format!("unknown motor preset `{other}` (puma560, stanford)")),
+        };
+        if v.len() != n {
+            return Err(format!(
+                "preset `{name}` has {} motors, the robot has {n} joints",
+                v.len()
+            ));
+        }
+        Ok(v)
+    }
+}

@@ -11,11 +11,14 @@
 // Index loops over joints read like the equations they implement.
 #![allow(clippy::needless_range_loop)]
 
+pub mod adapter;
 pub mod drive;
 pub mod error;
+pub mod ik;
 pub mod integrator;
 pub mod log;
 pub mod metrics;
+pub mod perturb;
 pub mod plant;
 pub mod reference;
 pub mod rng;

@@ -109,3 +109,85 @@ impl JointTrajectory for JointSetpoint {
         }
     }
 }
+
+/// A joint trajectory that reports a longer duration (it holds its end, as
+/// every `JointTrajectory` does after its own duration).
+pub struct HeldJoint<J> {
+    inner: J,
+    duration: f64,
+}
+
+impl<J: JointTrajectory> HeldJoint<J> {
+    /// `inner`, reported as lasting `duration` s.
+    pub fn new(inner: J, duration: f64) -> Self {
+        HeldJoint { inner, duration }
+    }
+}
+
+impl<J: JointTrajectory> JointTrajectory for HeldJoint<J> {
+    fn dof(&self) -> usize {
+        self.inner.dof()
+    }
+    fn duration(&self) -> f64 {
+        self.duration
+    }
+    fn sample_into(&self, t: f64, out: &mut JointSample) {
+        self.inner.sample_into(t, out)
+    }
+}
+
+/// A shared joint trajectory (`Arc`) usable where a `JointTrajectory` is expected.
+#[derive(Clone)]
+pub struct SharedJoint(pub std::sync::Arc<dyn JointTrajectory + Send + Sync>);
+
+impl JointTrajectory for SharedJoint {
+    fn dof(&self) -> usize {
+        self.0.dof()
+    }
+    fn duration(&self) -> f64 {
+        self.0.duration()
+    }
+    fn sample_into(&self, t: f64, out: &mut JointSample) {
+        self.0.sample_into(t, out)
+    }
+}
+
+/// A Cartesian path run `scale` times slower (`scale` < 1: faster):
+/// `p_s(t) = p(t/scale)`, velocities ÷ scale, accelerations ÷ scale².
+pub struct TimeScaled<P> {
+    inner: P,
+    scale: f64,
+}
+
+impl<P: CartesianTrajectory> TimeScaled<P> {
+    /// `inner` stretched in time by `scale` > 0.
+    pub fn new(inner: P, scale: f64) -> Result<Self, String> {
+        if !(scale.is_finite() && scale > 0.0) {
+            return Err(format!("time scale must be finite and > 0, got {scale}"));
+        }
+        Ok(TimeScaled { inner, scale })
+    }
+}
+
+impl<P: CartesianTrajectory> CartesianTrajectory for TimeScaled<P> {
+    fn duration(&self) -> f64 {
+        self.inner.duration() * self.scale
+    }
+    fn sample(&self, t: f64) -> armctl_trajectory::CartesianSample {
+        let mut s = self.inner.sample(t / self.scale);
+        let k = 1.0 / self.scale;
+        s.velocity *= k;
+        s.acceleration *= k * k;
+        s.angular_velocity *= k;
+        s.angular_acceleration *= k * k;
+        s
+    }
+}
+
+/// Peak hand speed of a path, sampled at 2000 points over its duration (m/s).
+pub fn peak_speed(p: &dyn CartesianTrajectory) -> f64 {
+    let d = p.duration();
+    (0..=2000)
+        .map(|k| p.sample(d * k as f64 / 2000.0).velocity.norm())
+        .fold(0.0, f64::max)
+}

@@ -3,8 +3,12 @@
 //! validated and built into runnable parts ([`build`]), and run into a log
 //! and a summary ([`run`]). `docs/scenarios.md` documents every key.
 
+pub mod build;
+pub mod run;
 pub mod schema;
 
+pub use build::{build, Built, Part};
+pub use run::{run, run_built, run_observed, Outcome, Summary, WindowMetrics};
 pub use schema::Scenario;
 
 use crate::error::SimError;

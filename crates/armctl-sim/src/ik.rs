@@ -1,0 +1,221 @@
+//! Inverse kinematics for scenario references: a hand path converted into a
+//! joint reference, sample by sample, by damped-least-squares Newton
+//! iterations started from the previous solution (so the branch is the one
+//! continuous from the seed). Position only for arms with fewer than six
+//! joints or paths without orientation; full pose otherwise. Joint
+//! velocities and accelerations come from the path's own derivatives,
+//! `q̇ = J⁺ ẋ`, `q̈ = J⁺ (ẍ − J̇ q̇)`, and the knots are joined by quintic
+//! Hermite segments, so the joint reference is smooth between samples.
+//!
+//! Runs once, before the simulation (it allocates).
+
+use crate::reference::SharedJoint;
+use armctl_dynamics::{self as dynamics, Data, Model, ReferenceFrame};
+use armctl_trajectory::{joint::QuinticSpline, CartesianSample, CartesianTrajectory, JointSample};
+use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
+use std::sync::Arc;
+
+const LAMBDA: f64 = 1e-4;
+const TOL: f64 = 1e-11;
+const MAX_ITER: usize = 200;
+const MAX_STEP: f64 = 0.3;
+
+/// The default IK seed: mid-range of finite joint limits, else 0.
+pub fn default_seed(model: &Model) -> Vec<f64> {
+    model
+        .joints()
+        .iter()
+        .map(|j| {
+            let (lo, hi) = (j.limits.lower, j.limits.upper);
+            if lo.is_finite() && hi.is_finite() {
+                0.5 * (lo + hi)
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+fn task_error(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    target: &Vector3<f64>,
+    orientation: Option<&UnitQuaternion<f64>>,
+    e: &mut DVector<f64>,
+) -> Result<(), String> {
+    dynamics::forward_kinematics(model, data, q).map_err(|e| e.to_string())?;
+    let pose = dynamics::frame_pose(model, data, model.tip()).map_err(|e| e.to_string())?;
+    let dp = target - pose.translation.vector;
+    e[0] = dp.x;
+    e[1] = dp.y;
+    e[2] = dp.z;
+    if let Some(rd) = orientation {
+        let w = (rd * pose.rotation.inverse()).scaled_axis();
+        e[3] = w.x;
+        e[4] = w.y;
+        e[5] = w.z;
+    }
+    Ok(())
+}
+
+/// Jacobian rows used (3 for position, 6 for pose), world-aligned.
+fn jacobian(model: &Model, data: &mut Data, q: &[f64], rows: usize) -> Result<DMatrix<f64>, String> {
+    let j = dynamics::frame_jacobian(model, data, q, model.tip(), ReferenceFrame::WorldAligned)
+        .map_err(|e| e.to_string())?;
+    Ok(DMatrix::from_fn(rows, j.ncols(), |r, c| j[(r, c)]))
+}
+
+/// Damped pseudo-inverse solve `x = Jᵀ (J Jᵀ + λ² I)⁻¹ b`.
+fn dls(j: &DMatrix<f64>, b: &DVector<f64>, lambda: f64) -> Result<DVector<f64>, String> {
+    let mut a = j * j.transpose();
+    for i in 0..a.nrows() {
+        a[(i, i)] += lambda * lambda;
+    }
+    let y = a.cholesky().ok_or("singular Jacobian")?.solve(b);
+    Ok(j.transpose() * y)
+}
+
+fn solve(
+    model: &Model,
+    data: &mut Data,
+    target: &Vector3<f64>,
+    orientation: Option<&UnitQuaternion<f64>>,
+    seed: &[f64],
+) -> Result<Vec<f64>, String> {
+    let rows = if orientation.is_some() { 6 } else { 3 };
+    let mut q = seed.to_vec();
+    let mut e = DVector::zeros(rows);
+    for _ in 0..MAX_ITER {
+        task_error(model, data, &q, target, orientation, &mut e)?;
+        if e.norm() < TOL {
+            return Ok(q);
+        }
+        let j = jacobian(model, data, &q, rows)?;
+        let dq = dls(&j, &e, LAMBDA)?;
+        // limit the step so a far seed does not fling the joints around
+        let scale = (MAX_STEP / dq.amax()).min(1.0);
+        for i in 0..q.len() {
+            q[i] += scale * dq[i];
+        }
+    }
+    task_error(model, data, &q, target, orientation, &mut e)?;
+    if e.norm() < 1e-7 {
+        Ok(q)
+    } else {
+        Err(format!(
+            "no solution for the hand at ({:.4}, {:.4}, {:.4}) m (residual {:.3e}): out of reach?",
+            target.x,
+            target.y,
+            target.z,
+            e.norm()
+        ))
+    }
+}
+
+/// Joint positions putting the tip at `target` (position only), from `seed`.
+pub fn position_ik(model: &Model, target: Vector3<f64>, seed: &[f64]) -> Result<Vec<f64>, String> {
+    let mut data = model.data();
+    let mut q = solve(model, &mut data, &target, None, seed)?;
+    wrap_revolute(model, &mut q);
+    Ok(q)
+}
+
+/// Wraps revolute angles into (−π, π] (same pose, the branch nearest zero).
+fn wrap_revolute(model: &Model, q: &mut [f64]) {
+    use std::f64::consts::{PI, TAU};
+    for (i, j) in model.joints().iter().enumerate() {
+        if matches!(j.joint_type, armctl_dynamics::JointType::Revolute { .. }) {
+            q[i] -= TAU * ((q[i] + PI) / TAU).floor();
+        }
+    }
+}
+
+fn uses_orientation(model: &Model, s: &CartesianSample) -> bool {
+    model.nv() >= 6 && s.orientation.is_some()
+}
+
+/// Converts a hand path into a joint reference sampled every `period` s (plus
+/// its end), starting the IK at `seed`. Also returns warnings (joint limits
+/// the reference leaves).
+pub fn joint_reference_with_warnings(
+    model: &Model,
+    hand: Arc<dyn CartesianTrajectory + Send + Sync>,
+    period: f64,
+    seed: &[f64],
+) -> Result<(SharedJoint, Vec<String>), String> {
+    let n = model.nv();
+    if seed.len() != n {
+        return Err(format!(
+            "IK seed has {} entries, the robot has {n} joints",
+            seed.len()
+        ));
+    }
+    let d = hand.duration();
+    let steps = (d / period - 1e-9).ceil().max(0.0) as usize;
+    let mut times: Vec<f64> = (0..=steps).map(|k| (k as f64 * period).min(d)).collect();
+    times.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+    if times.len() < 2 {
+        times = vec![0.0, period];
+    }
+    let mut data = model.data();
+    let mut q = seed.to_vec();
+    let mut knots = Vec::with_capacity(times.len());
+    let mut lo_hi: Vec<(f64, f64)> = vec![(f64::INFINITY, f64::NEG_INFINITY); n];
+    for &t in &times {
+        let s = hand.sample(t);
+        let with_rot = uses_orientation(model, &s);
+        let rows = if with_rot { 6 } else { 3 };
+        q = solve(
+            model,
+            &mut data,
+            &s.position,
+            s.orientation.as_ref().filter(|_| with_rot),
+            &q,
+        )
+        .map_err(|m| format!("at t = {t:.4} s: {m}"))?;
+        if knots.is_empty() {
+            wrap_revolute(model, &mut q);
+        }
+        let j = jacobian(model, &mut data, &q, rows)?;
+        let mut xd = DVector::zeros(rows);
+        let mut xdd = DVector::zeros(rows);
+        for i in 0..3 {
+            xd[i] = s.velocity[i];
+            xdd[i] = s.acceleration[i];
+            if with_rot {
+                xd[3 + i] = s.angular_velocity[i];
+                xdd[3 + i] = s.angular_acceleration[i];
+            }
+        }
+        let qd = dls(&j, &xd, LAMBDA * 1e-2)?;
+        let jdqd = dynamics::jacobian_dot_times_qd(model, &mut data, &q, qd.as_slice(), model.tip())
+            .map_err(|e| e.to_string())?;
+        for i in 0..rows {
+            xdd[i] -= jdqd[i];
+        }
+        let qdd = dls(&j, &xdd, LAMBDA * 1e-2)?;
+        for i in 0..n {
+            lo_hi[i].0 = lo_hi[i].0.min(q[i]);
+            lo_hi[i].1 = lo_hi[i].1.max(q[i]);
+        }
+        knots.push(JointSample {
+            q: DVector::from_vec(q.clone()),
+            qd,
+            qdd,
+        });
+    }
+    let mut warnings = Vec::new();
+    for (i, jt) in model.joints().iter().enumerate() {
+        let (lo, hi) = lo_hi[i];
+        if lo < jt.limits.lower - 1e-9 || hi > jt.limits.upper + 1e-9 {
+            warnings.push(format!(
+                "joint {i} `{}`: the IK reference spans [{lo:.4}, {hi:.4}], outside its limits [{:.4}, {:.4}] \
+                 (the plant does not enforce joint limits)",
+                jt.name, jt.limits.lower, jt.limits.upper
+            ));
+        }
+    }
+    let spline = QuinticSpline::hermite(&times, &knots).map_err(|e| e.to_string())?;
+    Ok((SharedJoint(Arc::new(spline)), warnings))
+}
