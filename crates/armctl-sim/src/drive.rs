@@ -188,34 +188,48 @@ pub mod presets {
             .collect()
     }
 
-    /// Stanford arm drives, sized so that ±40 V covers about 1.5× the peak
-    /// voltage the Koivo–Guo line move demands (`docs/sim.md`, derived by
-    /// `examples/stanford_drive_sizing.rs`). Joint 3 (prismatic) has its gear
-    /// ratio in motor rad per joint metre.
+    /// Stanford arm drives, sized so that ±40 V covers 1.5× the peak
+    /// voltage the Koivo–Guo line move demands with a 4 lb payload
+    /// (`docs/sim.md`; derived by [`super::sizing::derive_row`], printed by
+    /// `examples/stanford_drive_sizing.rs`, checked by a test). Joint 3
+    /// (prismatic) has its gear ratio in motor rad per joint metre.
     pub fn stanford() -> Vec<DcMotor> {
-        let m = |kt: f64, r: f64, g: f64, jm: f64, b: f64, tc: f64| DcMotor {
-            torque_constant: kt,
-            back_emf: kt,
-            resistance: r,
-            gear_ratio: g,
-            rotor_inertia: jm,
-            viscous: b,
-            coulomb: (tc, -tc),
-        };
         STANFORD_TABLE
             .iter()
-            .map(|r| m(r[0], r[1], r[2], r[3], r[4], r[5]))
+            .map(|r| DcMotor {
+                torque_constant: r[0],
+                back_emf: r[0],
+                resistance: r[1],
+                gear_ratio: r[2],
+                rotor_inertia: r[3],
+                viscous: r[4],
+                coulomb: (r[5], -r[5]),
+            })
             .collect()
     }
 
+    /// The chosen mechanical class per Stanford joint: `[G, J_m, B_m, T_c,
+    /// speed floor]` — gear ratio, rotor inertia (kg m²), viscous (N m s/rad)
+    /// and Coulomb (N m) friction on the motor side (PUMA-like large motors
+    /// for joints 1–3, small for 4–6), and the smallest speed the back-EMF
+    /// is sized for (joint 4 does not turn on the line).
+    pub const STANFORD_CLASS: [[f64; 5]; 6] = [
+        [100.0, 2.0e-4, 1.5e-3, 0.2, 2.0],
+        [100.0, 2.0e-4, 1.5e-3, 0.2, 2.0],
+        [100.0, 2.0e-4, 1.5e-3, 0.2, 0.5],
+        [50.0, 3.3e-5, 8.0e-5, 0.01, 10.0],
+        [50.0, 3.3e-5, 8.0e-5, 0.01, 10.0],
+        [50.0, 3.3e-5, 8.0e-5, 0.01, 10.0],
+    ];
+
     /// `[K_t = K_e, R, G, J_m, B_m, T_c]` per Stanford joint (SI; see [`stanford`]).
     pub const STANFORD_TABLE: [[f64; 6]; 6] = [
-        [0.2, 1.0, 4.0, 2.0e-4, 1.0e-3, 0.02],
-        [0.2, 1.0, 8.0, 2.0e-4, 1.0e-3, 0.02],
-        [0.2, 1.0, 30.0, 2.0e-4, 1.0e-3, 0.02],
-        [0.05, 2.0, 10.0, 3.3e-5, 1.0e-4, 0.005],
-        [0.05, 2.0, 10.0, 3.3e-5, 1.0e-4, 0.005],
-        [0.05, 2.0, 10.0, 3.3e-5, 1.0e-4, 0.005],
+        [8.189448e-3, 4.881044e-3, 100.0, 2e-4, 1.5e-3, 2e-1],
+        [3.113647e-2, 2.047165e-2, 100.0, 2e-4, 1.5e-3, 2e-1],
+        [4.889893e-2, 1.375202e-1, 100.0, 2e-4, 1.5e-3, 2e-1],
+        [4.000000e-2, 2.0, 50.0, 3.3e-5, 8e-5, 1e-2],
+        [4.000000e-2, 1.523730e0, 50.0, 3.3e-5, 8e-5, 1e-2],
+        [1.961315e-2, 3.254681e-1, 50.0, 3.3e-5, 8e-5, 1e-2],
     ];
 
     /// A preset by name for an `n`-joint robot.
@@ -232,5 +246,148 @@ pub mod presets {
             ));
         }
         Ok(v)
+    }
+}
+
+/// Drive sizing for the Koivo–Guo line (the Stanford preset's derivation).
+pub mod sizing {
+    use super::DcMotor;
+    use armctl_dynamics::{rnea, robots};
+    use armctl_trajectory::{JointSample, JointTrajectory};
+    use std::sync::Arc;
+
+    /// Voltage budget of the design: 40 V / 1.5.
+    pub const TARGET_PEAK_V: f64 = 40.0 / 1.5;
+    /// Back-EMF budget at the peak joint speed.
+    pub const TARGET_BACK_EMF_V: f64 = 20.0;
+    const STEP: f64 = 0.0025;
+    /// Largest armature resistance the sizing picks (Ω): a joint the line
+    /// barely moves (joint 4) keeps a larger margin instead of a silly R.
+    pub const MAX_RESISTANCE: f64 = 2.0;
+
+    /// The line's joint motion and rigid-body torque at every 2.5 ms step.
+    #[derive(Debug, Clone)]
+    pub struct Demand {
+        /// Joint velocity per step, per joint.
+        pub qd: Vec<Vec<f64>>,
+        /// Joint acceleration per step, per joint.
+        pub qdd: Vec<Vec<f64>>,
+        /// Rigid-body joint torque (4 lb payload) per step, per joint.
+        pub tau: Vec<Vec<f64>>,
+        /// IK findings (joint limits left).
+        pub warnings: Vec<String>,
+    }
+
+    impl Demand {
+        /// Peak |q̇|, |q̈|, |τ| of joint `i`.
+        pub fn peaks(&self, i: usize) -> (f64, f64, f64) {
+            let pk = |v: &Vec<f64>| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            (pk(&self.qd[i]), pk(&self.qdd[i]), pk(&self.tau[i]))
+        }
+    }
+
+    /// IK of `armctl_trajectory::paper::koivo_guo_line` on the Stanford arm,
+    /// and the torque `rnea(q, q̇, q̈)` with a 4 lb payload at the hand.
+    pub fn koivo_guo_line_demand() -> Result<Demand, String> {
+        let model = robots::stanford();
+        let truth = model
+            .with_payload(crate::units::pounds(4.0), nalgebra::Vector3::zeros())
+            .map_err(|e| e.to_string())?;
+        let line = Arc::new(armctl_trajectory::paper::koivo_guo_line().map_err(|e| e.to_string())?);
+        let seed = crate::ik::default_seed(&model);
+        let (jref, warnings) = crate::ik::joint_reference_with_warnings(&model, line, STEP, &seed)?;
+        let n = model.nv();
+        let mut data = truth.data();
+        let mut s = JointSample::zeros(n);
+        let steps = (jref.duration() / STEP).round() as usize;
+        let mut d = Demand {
+            qd: vec![Vec::new(); n],
+            qdd: vec![Vec::new(); n],
+            tau: vec![Vec::new(); n],
+            warnings,
+        };
+        for k in 0..=steps {
+            jref.sample_into(k as f64 * STEP, &mut s);
+            let tau = rnea(
+                &truth,
+                &mut data,
+                s.q.as_slice(),
+                s.qd.as_slice(),
+                s.qdd.as_slice(),
+            )
+            .map_err(|e| e.to_string())?;
+            for i in 0..n {
+                d.qd[i].push(s.qd[i]);
+                d.qdd[i].push(s.qdd[i]);
+                d.tau[i].push(tau[i]);
+            }
+        }
+        Ok(d)
+    }
+
+    /// Peaks of one joint's voltage budget.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct VoltagePeak {
+        /// Peak |K_e G q̇| (V).
+        pub back_emf: f64,
+        /// Peak |V| (V).
+        pub total: f64,
+        /// Peak |i| (A).
+        pub current: f64,
+    }
+
+    /// Peak voltage joint `i` of `demand` needs with motor `m`.
+    pub fn peak_voltage(demand: &Demand, i: usize, m: &DcMotor) -> VoltagePeak {
+        let g = m.gear_ratio;
+        let mut p = VoltagePeak {
+            back_emf: 0.0,
+            total: 0.0,
+            current: 0.0,
+        };
+        for k in 0..demand.qd[i].len() {
+            let (qd, qdd, tau) = (demand.qd[i][k], demand.qdd[i][k], demand.tau[i][k]);
+            let coulomb = if qd > 0.0 {
+                m.coulomb.0
+            } else if qd < 0.0 {
+                m.coulomb.1
+            } else {
+                0.0
+            };
+            let motor_torque = tau / g + m.rotor_inertia * g * qdd + m.viscous * g * qd + coulomb;
+            let current = motor_torque / m.torque_constant;
+            let emf = m.back_emf * g * qd;
+            p.back_emf = p.back_emf.max(emf.abs());
+            p.total = p.total.max((m.resistance * current + emf).abs());
+            p.current = p.current.max(current.abs());
+        }
+        p
+    }
+
+    /// Derives `[K_t = K_e, R, G, J_m, B_m, T_c]` for joint `i` from its class
+    /// `[G, J_m, B_m, T_c, speed floor]`: `K_e G = 20 V / max(peak q̇, floor)`,
+    /// then R by bisection so the peak voltage is [`TARGET_PEAK_V`] (at most [`MAX_RESISTANCE`]).
+    pub fn derive_row(demand: &Demand, i: usize, class: [f64; 5]) -> [f64; 6] {
+        let [g, jm, b, tc, floor] = class;
+        let (qd_pk, _, _) = demand.peaks(i);
+        let kt = TARGET_BACK_EMF_V / qd_pk.max(floor) / g;
+        let motor = |r: f64| DcMotor {
+            torque_constant: kt,
+            back_emf: kt,
+            resistance: r,
+            gear_ratio: g,
+            rotor_inertia: jm,
+            viscous: b,
+            coulomb: (tc, -tc),
+        };
+        let (mut lo, mut hi) = (1e-9f64, 1e3f64);
+        for _ in 0..200 {
+            let mid = (lo * hi).sqrt();
+            if peak_voltage(demand, i, &motor(mid)).total > TARGET_PEAK_V {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        [kt, lo.min(MAX_RESISTANCE), g, jm, b, tc]
     }
 }

@@ -263,10 +263,7 @@ pub fn motors(d: &DriveSpec, n: usize) -> Result<Option<Vec<DcMotor>>, SimError>
     Ok(base)
 }
 
-fn drives(
-    model: &Model,
-    d: &DriveSpec,
-) -> Result<DriveSetup, SimError> {
+fn drives(model: &Model, d: &DriveSpec) -> Result<DriveSetup, SimError> {
     let n = model.nv();
     let kind = one_of(
         "plant.drive.kind",
@@ -847,10 +844,7 @@ fn vec3(what: &str, v: [f64; 3]) -> Result<Vector3<f64>, SimError> {
 }
 
 /// The base move of `[reference]` as a hand path, with its own part windows.
-fn hand_move(
-    r: &ReferenceSpec,
-    robot: &str,
-) -> Result<Option<HandMove>, SimError> {
+fn hand_move(r: &ReferenceSpec, robot: &str) -> Result<Option<HandMove>, SimError> {
     let e = traj_err("reference");
     let speed = r
         .speed_m_s
