@@ -3,7 +3,7 @@
 
 use nalgebra::{DVector, Matrix6, Vector6};
 
-use crate::data::{check_arg, check_data, Data};
+use crate::data::{check_arg, check_data, check_result, Data};
 use crate::error::DynamicsError;
 use crate::model::{JointModel, Model, NO_PARENT};
 use crate::spatial::{Motion, Se3};
@@ -103,5 +103,6 @@ pub fn aba<'d>(
         d.qdd[i] = qddi;
         d.a[i] = a.add(&jm.s_times(qddi));
     }
+    check_result("aba", d.qdd.as_slice())?;
     Ok(&d.qdd)
 }

@@ -195,6 +195,7 @@ impl ModelBuilder {
                 prismatic: j.joint_type.is_prismatic(),
                 axis: Axis::classify(&j.joint_type.axis()),
                 placement: Se3::from_isometry(&j.placement),
+                place_q: j.placement.rotation,
                 inertia: *bi,
             })
             .collect();
@@ -248,9 +249,19 @@ impl ModelBuilder {
 fn check_placement(element: &str, name: &str, p: &Isometry3<f64>) -> Result<(), ModelError> {
     let ok =
         p.translation.vector.iter().all(|x| x.is_finite()) && p.rotation.coords.iter().all(|x| x.is_finite());
-    if ok {
-        Ok(())
-    } else {
-        Err(ModelError::invalid(element, name, "origin is not finite"))
+    if !ok {
+        return Err(ModelError::invalid(element, name, "origin is not finite"));
     }
+    if p.translation.vector.amax() > crate::model::MAX_LENGTH {
+        return Err(ModelError::invalid(
+            element,
+            name,
+            format!(
+                "origin {:?} m is implausibly far (limit {:e} m)",
+                p.translation.vector.as_slice(),
+                crate::model::MAX_LENGTH
+            ),
+        ));
+    }
+    Ok(())
 }

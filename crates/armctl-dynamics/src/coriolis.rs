@@ -9,7 +9,7 @@
 
 use nalgebra::{DMatrix, Matrix6, Vector6};
 
-use crate::data::{check_arg, check_data, Data};
+use crate::data::{check_arg, check_data, check_result, Data};
 use crate::error::DynamicsError;
 use crate::kinematics::fk_pass;
 use crate::model::{Model, NO_PARENT};
@@ -55,7 +55,7 @@ pub fn coriolis_matrix<'d>(
     // Forward: world motion subspaces, velocities, İ-related terms.
     for (i, jm) in m.jm.iter().enumerate() {
         let o = &d.o_m_i[i];
-        let z = o.r * jm.axis.vector();
+        let z = jm.axis.rotated(&o.r);
         let s = if jm.prismatic {
             Vector6::new(0.0, 0.0, 0.0, z.x, z.y, z.z)
         } else {
@@ -105,5 +105,6 @@ pub fn coriolis_matrix<'d>(
             t = m.jm[t].parent;
         }
     }
+    check_result("coriolis_matrix", d.coriolis.as_slice())?;
     Ok(&d.coriolis)
 }

@@ -4,7 +4,7 @@
 
 use nalgebra::DMatrix;
 
-use crate::data::{check_arg, check_data, Data};
+use crate::data::{check_arg, check_data, check_result, Data};
 use crate::error::DynamicsError;
 use crate::model::{Model, NO_PARENT};
 
@@ -13,56 +13,40 @@ pub fn crba<'d>(m: &Model, d: &'d mut Data, q: &[f64]) -> Result<&'d DMatrix<f64
     check_data(m, d)?;
     check_arg(m, "q", q)?;
     crba_pass(m, d, q);
+    check_result("crba", d.mass_matrix.as_slice())?;
     Ok(&d.mass_matrix)
 }
 
 pub(crate) fn crba_pass(m: &Model, d: &mut Data, q: &[f64]) {
+    // World-frame variant: composite inertias are then plain sums, and each
+    // off-diagonal entry is a 6-term dot product S_jᵀ (Ic_i S_i) instead of
+    // a force transform per ancestor (fewer flops on serial chains).
+    crate::kinematics::fk_pass(m, d, q);
     for (i, jm) in m.jm.iter().enumerate() {
-        d.li_m_i[i] = jm.local_transform(q[i]);
-        d.ic[i] = jm.inertia;
+        let o = &d.o_m_i[i];
+        d.ic[i] = jm.inertia.transform_to_parent(o);
+        d.s_w[i] = jm.s_world(o);
     }
     let n = m.jm.len();
+    if !m.is_chain {
+        // Entries between joints on different branches stay zero.
+        d.mass_matrix.fill(0.0);
+    }
     for i in (0..n).rev() {
         let jm = &m.jm[i];
         // ic[i] is complete: every child (index > i) has been folded in.
         let ic = d.ic[i];
-        let mut f = ic.mul_motion(&jm.s_times(1.0));
-        d.mass_matrix[(i, i)] = jm.s_dot(&f);
-        let mut j = i;
-        while m.jm[j].parent != NO_PARENT {
-            f = d.li_m_i[j].act_force(&f);
-            j = m.jm[j].parent;
-            let mij = m.jm[j].s_dot(&f);
+        let f = ic.mul_motion(&d.s_w[i]);
+        d.mass_matrix[(i, i)] = d.s_w[i].dot(&f);
+        let mut j = jm.parent;
+        while j != NO_PARENT {
+            let mij = d.s_w[j].dot(&f);
             d.mass_matrix[(i, j)] = mij;
             d.mass_matrix[(j, i)] = mij;
+            j = m.jm[j].parent;
         }
         if jm.parent != NO_PARENT {
-            let up = ic.transform_to_parent(&d.li_m_i[i]);
-            d.ic[jm.parent].add_assign(&up);
+            d.ic[jm.parent].add_assign(&ic);
         }
     }
-    // Entries between joints on different branches are zero; set them once
-    // per call so a tree's M stays exact however `data` was used before.
-    if !m.is_chain {
-        for i in 0..n {
-            for j in 0..i {
-                if !is_ancestor(m, j, i) {
-                    d.mass_matrix[(i, j)] = 0.0;
-                    d.mass_matrix[(j, i)] = 0.0;
-                }
-            }
-        }
-    }
-}
-
-/// True if joint `a` is an ancestor of joint `b` (or equal).
-pub(crate) fn is_ancestor(m: &Model, a: usize, b: usize) -> bool {
-    let mut k = b;
-    while k != NO_PARENT {
-        if k == a {
-            return true;
-        }
-        k = m.jm[k].parent;
-    }
-    false
 }

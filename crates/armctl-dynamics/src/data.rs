@@ -43,6 +43,8 @@ pub struct Data {
     pub(crate) a: Vec<Motion>,
     pub(crate) f: Vec<Force>,
     pub(crate) ic: Vec<BodyInertia>,
+    /// World motion subspaces (CRBA).
+    pub(crate) s_w: Vec<Motion>,
     // ABA scratch
     pub(crate) ia: Vec<Matrix6<f64>>,
     pub(crate) pa: Vec<Vector6<f64>>,
@@ -78,6 +80,7 @@ impl Data {
             a: vec![Motion::ZERO; n],
             f: vec![Force::ZERO; n],
             ic: vec![BodyInertia::ZERO; n],
+            s_w: vec![Motion::ZERO; n],
             ia: vec![Matrix6::zeros(); n],
             pa: vec![Vector6::zeros(); n],
             u: vec![Vector6::zeros(); n],
@@ -141,5 +144,17 @@ pub(crate) fn check_data(model: &Model, data: &Data) -> Result<(), DynamicsError
             expected: model.nv(),
             got: data.li_m_i.len(),
         })
+    }
+}
+
+/// Results must be finite: finite but absurd inputs (q̇ ~ 1e200) can still
+/// overflow, and that is reported rather than handed on as inf/NaN.
+#[inline]
+pub(crate) fn check_result(kernel: &'static str, x: &[f64]) -> Result<(), DynamicsError> {
+    let s: f64 = x.iter().map(|v| v * 0.0).sum();
+    if s == 0.0 {
+        Ok(())
+    } else {
+        Err(DynamicsError::NonFiniteResult { kernel })
     }
 }

@@ -24,6 +24,11 @@ pub fn kinetic_energy(m: &Model, d: &mut Data, q: &[f64], qd: &[f64]) -> Result<
         d.v[i] = v;
         e += jm.inertia.kinetic_energy(&v);
     }
+    if !e.is_finite() {
+        return Err(DynamicsError::NonFiniteResult {
+            kernel: "kinetic_energy",
+        });
+    }
     Ok(e)
 }
 
@@ -38,5 +43,11 @@ pub fn potential_energy(m: &Model, d: &mut Data, q: &[f64]) -> Result<f64, Dynam
         // m c_world = m p + R h
         mc += jm.inertia.m * o.p + o.r * jm.inertia.h;
     }
-    Ok(-m.gravity.dot(&mc))
+    let v = -m.gravity.dot(&mc);
+    if !v.is_finite() {
+        return Err(DynamicsError::NonFiniteResult {
+            kernel: "potential_energy",
+        });
+    }
+    Ok(v)
 }

@@ -197,6 +197,11 @@ pub enum DynamicsError {
         /// The joint.
         joint: String,
     },
+    /// Finite inputs produced a non-finite result (overflow, e.g. q̇ ~ 1e200).
+    NonFiniteResult {
+        /// The kernel.
+        kernel: &'static str,
+    },
     /// A non-finite external wrench component.
     NonFiniteWrench {
         /// Component index (0..6, `[f; n]`).
@@ -226,6 +231,10 @@ impl fmt::Display for DynamicsError {
             DynamicsError::Singular { joint } => write!(
                 f,
                 "joint '{joint}' has no articulated inertia about its axis: M(q) is singular"
+            ),
+            DynamicsError::NonFiniteResult { kernel } => write!(
+                f,
+                "`{kernel}` overflowed: finite inputs gave a non-finite result (inputs far outside any physical range)"
             ),
             DynamicsError::UnknownFrame { id } => write!(f, "frame id {id} is out of range"),
             DynamicsError::NonFiniteWrench { index } => {

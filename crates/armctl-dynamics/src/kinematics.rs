@@ -3,7 +3,7 @@
 
 use nalgebra::{Isometry3, Matrix3xX, Matrix6xX, Vector3, Vector6};
 
-use crate::data::{check_arg, check_data, Data, ReferenceFrame};
+use crate::data::{check_arg, check_data, check_result, Data, ReferenceFrame};
 use crate::error::DynamicsError;
 use crate::model::{FrameId, Model, NO_PARENT};
 use crate::spatial::{Motion, Se3};
@@ -44,9 +44,22 @@ pub(crate) fn check_frame(m: &Model, frame: FrameId) -> Result<(), DynamicsError
 pub fn forward_kinematics(m: &Model, d: &mut Data, q: &[f64]) -> Result<(), DynamicsError> {
     check_data(m, d)?;
     check_arg(m, "q", q)?;
-    fk_pass(m, d, q);
-    for (pose, o) in d.body_poses.iter_mut().zip(&d.o_m_i) {
-        *pose = o.to_isometry();
+    // Quaternion recursion: the public poses are quaternion isometries, and
+    // composing quaternions is cheaper than converting matrices afterwards.
+    for (i, (jm, qi)) in m.jm.iter().zip(q).enumerate() {
+        let (rl, pl) = jm.local_quaternion(*qi);
+        let (rw, pw) = if jm.parent == NO_PARENT {
+            (rl, pl)
+        } else {
+            let parent = &d.body_poses[jm.parent];
+            let op = &d.o_m_i[jm.parent];
+            (parent.rotation * rl, op.p + op.r * pl)
+        };
+        d.body_poses[i] = Isometry3::from_parts(pw.into(), rw);
+        d.o_m_i[i] = Se3 {
+            r: *rw.to_rotation_matrix().matrix(),
+            p: pw,
+        };
     }
     Ok(())
 }
@@ -74,7 +87,7 @@ fn fill_jacobian_world(m: &Model, d: &mut Data, frame: FrameId) -> Se3 {
     while j != NO_PARENT {
         let jm = &m.jm[j];
         let o = &d.o_m_i[j];
-        let z = o.r * jm.axis.vector();
+        let z = jm.axis.rotated(&o.r);
         let mut col = d.jacobian.column_mut(j);
         if jm.prismatic {
             col.fixed_rows_mut::<3>(0).copy_from(&z);
@@ -132,7 +145,7 @@ pub fn frame_position_jacobian<'d>(
     while j != NO_PARENT {
         let jm = &m.jm[j];
         let o = &d.o_m_i[j];
-        let z = o.r * jm.axis.vector();
+        let z = jm.axis.rotated(&o.r);
         let col = if jm.prismatic { z } else { z.cross(&(of.p - o.p)) };
         d.position_jacobian.column_mut(j).copy_from(&col);
         j = jm.parent;
@@ -193,5 +206,6 @@ pub fn jacobian_dot_times_qd<'d>(
     let lw = r * lin;
     let aw = r * af.w;
     d.jdot_qd = Vector6::new(lw.x, lw.y, lw.z, aw.x, aw.y, aw.z);
+    check_result("jacobian_dot_times_qd", d.jdot_qd.as_slice())?;
     Ok(&d.jdot_qd)
 }

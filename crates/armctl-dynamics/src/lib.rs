@@ -49,7 +49,10 @@ pub use kinematics::{
     forward_kinematics, frame_jacobian, frame_pose, frame_pose_jacobian, frame_position,
     frame_position_jacobian, jacobian_dot_times_qd,
 };
-pub use model::{Frame, FrameId, Inertia, Joint, JointIndex, JointLimits, JointType, Model};
+pub use model::{
+    Frame, FrameId, Inertia, Joint, JointIndex, JointLimits, JointType, Model, MAX_INERTIA, MAX_LENGTH,
+    MAX_MASS,
+};
 pub use rnea::{coriolis_times_qd, gravity, rnea, rnea_with_wrench};
 
 /// Built-in robots, each documented with its source.

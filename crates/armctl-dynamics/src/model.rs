@@ -3,7 +3,7 @@
 //! kernels run on (axis kind, placement as rotation + translation, inertia
 //! about the body origin).
 
-use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
+use nalgebra::{Isometry3, Matrix3, Quaternion, Unit, UnitQuaternion, Vector3};
 
 use crate::data::Data;
 use crate::error::ModelError;
@@ -85,6 +85,14 @@ impl Default for JointLimits {
     }
 }
 
+/// Largest accepted body mass (kg): beyond it the dynamics overflow long
+/// before the number means a robot.
+pub const MAX_MASS: f64 = 1e7;
+/// Largest accepted length (joint offset, centre of mass) (m).
+pub const MAX_LENGTH: f64 = 1e4;
+/// Largest accepted rotational inertia entry (kg m²).
+pub const MAX_INERTIA: f64 = 1e10;
+
 /// Mass, centre of mass (in the body frame) and rotational inertia about the
 /// centre of mass (in the body frame's axes).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -131,6 +139,16 @@ impl Inertia {
         }
         if self.mass < 0.0 {
             return Err(format!("negative mass {}", self.mass));
+        }
+        if self.mass > MAX_MASS || self.com.amax() > MAX_LENGTH {
+            return Err(format!(
+                "implausible magnitude (mass {} kg, centre of mass {:?} m; limits {MAX_MASS:e} kg, {MAX_LENGTH:e} m)",
+                self.mass,
+                self.com.as_slice()
+            ));
+        }
+        if self.inertia_com.amax() > MAX_INERTIA {
+            return Err(format!("implausible inertia (limit {MAX_INERTIA:e} kg m²)"));
         }
         let i = &self.inertia_com;
         let scale = i.abs().max().max(f64::MIN_POSITIVE);
@@ -239,6 +257,17 @@ impl Axis {
         }
     }
 
+    /// `r · axis`: for aligned axes just a column of `r`.
+    #[inline(always)]
+    pub(crate) fn rotated(&self, r: &Matrix3<f64>) -> Vector3<f64> {
+        match self {
+            Axis::X => r.column(0).into_owned(),
+            Axis::Y => r.column(1).into_owned(),
+            Axis::Z => r.column(2).into_owned(),
+            Axis::General(a) => r * a,
+        }
+    }
+
     #[inline(always)]
     fn dot(&self, x: &Vector3<f64>) -> f64 {
         match self {
@@ -268,6 +297,8 @@ pub(crate) struct JointModel {
     pub prismatic: bool,
     pub axis: Axis,
     pub placement: Se3,
+    /// The placement's rotation as a unit quaternion (quaternion forward kinematics).
+    pub place_q: UnitQuaternion<f64>,
     /// Body inertia about the body origin, body axes.
     pub inertia: BodyInertia,
 }
@@ -324,6 +355,27 @@ impl JointModel {
         Se3 { r, p: pl.p }
     }
 
+    /// `placement · joint(q)` as (unit quaternion, translation) — the forward
+    /// kinematics path, which must hand out quaternions anyway.
+    #[inline(always)]
+    pub(crate) fn local_quaternion(&self, q: f64) -> (UnitQuaternion<f64>, Vector3<f64>) {
+        let pl = &self.placement;
+        if self.prismatic {
+            return (self.place_q, pl.p + pl.r * self.axis.scaled(q));
+        }
+        let (s, c) = (0.5 * q).sin_cos();
+        let p = self.place_q.quaternion();
+        let (w, x, y, z) = (p.w, p.i, p.j, p.k);
+        // place ⊗ (cos q/2, sin q/2 · axis), expanded for the aligned axes.
+        let r = match self.axis {
+            Axis::Z => Quaternion::new(w * c - z * s, x * c + y * s, y * c - x * s, z * c + w * s),
+            Axis::X => Quaternion::new(w * c - x * s, x * c + w * s, y * c + z * s, z * c - y * s),
+            Axis::Y => Quaternion::new(w * c - y * s, x * c - z * s, y * c + w * s, z * c + x * s),
+            Axis::General(a) => p * Quaternion::new(c, a.x * s, a.y * s, a.z * s),
+        };
+        (UnitQuaternion::new_unchecked(r), pl.p)
+    }
+
     /// `S · x`: the joint's motion subspace times a scalar rate.
     #[inline(always)]
     pub(crate) fn s_times(&self, x: f64) -> Motion {
@@ -336,6 +388,24 @@ impl JointModel {
             Motion {
                 w: self.axis.scaled(x),
                 v: Vector3::zeros(),
+            }
+        }
+    }
+
+    /// The joint's motion subspace in world coordinates (at the world
+    /// origin), given the body's world pose.
+    #[inline(always)]
+    pub(crate) fn s_world(&self, o: &Se3) -> Motion {
+        let z = self.axis.rotated(&o.r);
+        if self.prismatic {
+            Motion {
+                w: Vector3::zeros(),
+                v: z,
+            }
+        } else {
+            Motion {
+                w: z,
+                v: o.p.cross(&z),
             }
         }
     }

@@ -4,7 +4,7 @@
 
 use nalgebra::{DVector, Vector3, Vector6};
 
-use crate::data::{check_arg, check_data, Data};
+use crate::data::{check_arg, check_data, check_result, Data};
 use crate::error::DynamicsError;
 use crate::kinematics::{check_frame, frame_world};
 use crate::model::{FrameId, Model, NO_PARENT};
@@ -98,6 +98,7 @@ pub fn rnea<'d>(
     check_arg(m, "qd", qd)?;
     check_arg(m, "qdd", qdd)?;
     rnea_pass(m, d, q, Some(qd), Some(qdd), true, None, Out::Tau);
+    check_result("rnea", d.tau.as_slice())?;
     Ok(&d.tau)
 }
 
@@ -124,6 +125,7 @@ pub fn rnea_with_wrench<'d>(
     if body == NO_PARENT {
         // A wrench on the base does not reach the joints.
         rnea_pass(m, d, q, Some(qd), Some(qdd), true, None, Out::Tau);
+        check_result("rnea_with_wrench", d.tau.as_slice())?;
         return Ok(&d.tau);
     }
     // World poses are needed to express the wrench in body coordinates; a
@@ -139,6 +141,7 @@ pub fn rnea_with_wrench<'d>(
         f: ob.r.tr_mul(&fw),
     };
     rnea_pass(m, d, q, Some(qd), Some(qdd), true, Some((body, fe)), Out::Tau);
+    check_result("rnea", d.tau.as_slice())?;
     Ok(&d.tau)
 }
 
@@ -147,6 +150,7 @@ pub fn gravity<'d>(m: &Model, d: &'d mut Data, q: &[f64]) -> Result<&'d DVector<
     check_data(m, d)?;
     check_arg(m, "q", q)?;
     rnea_pass(m, d, q, None, None, true, None, Out::Gravity);
+    check_result("gravity", d.gravity.as_slice())?;
     Ok(&d.gravity)
 }
 
@@ -161,5 +165,6 @@ pub fn coriolis_times_qd<'d>(
     check_arg(m, "q", q)?;
     check_arg(m, "qd", qd)?;
     rnea_pass(m, d, q, Some(qd), None, false, None, Out::Coriolis);
+    check_result("coriolis_times_qd", d.coriolis_times_qd.as_slice())?;
     Ok(&d.coriolis_times_qd)
 }

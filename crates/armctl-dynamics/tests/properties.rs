@@ -61,7 +61,11 @@ fn add(q: &[f64], dq: &[f64], h: f64) -> Vec<f64> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(96))]
+    #![proptest_config(ProptestConfig {
+        cases: 96,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0xD1_0A3C),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn mass_matrix_symmetric_positive_definite(s in state()) {

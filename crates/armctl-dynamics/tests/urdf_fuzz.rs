@@ -154,7 +154,14 @@ fn exercise(text: &str) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(300))]
+    // Fixed seed (determinism); set ARMCTL_FUZZ_SEED to explore other mutants.
+    #![proptest_config(ProptestConfig {
+        cases: 300,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(
+            std::env::var("ARMCTL_FUZZ_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(0x0A11_C7E5),
+        ),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn ur5_mutants_never_panic(ms in prop::collection::vec(mutation(), 1..4)) {
@@ -173,6 +180,39 @@ proptest! {
         }
         exercise(&text);
     }
+}
+
+/// Found by the fuzzer: a finite but huge number (`1e308`) in an attribute
+/// loaded and made RNEA overflow to inf. Now a typed loader error.
+#[test]
+fn regression_huge_finite_values_are_rejected() {
+    for (from, to) in [
+        ("<mass value=\"3.7\"/>", "<mass value=\"1e308\"/>"),
+        ("xyz=\"0.0 0.13585 0.0\"", "xyz=\"0.0 1e308 0.0\""),
+        ("xyz=\"0.0 0.0 0.28\"", "xyz=\"0.0 0.0 1e308\""),
+        ("ixx=\"0.010267495893\"", "ixx=\"1e308\""),
+    ] {
+        assert!(UR5.contains(from), "{from}");
+        let text = UR5.replacen(from, to, 1);
+        let e = Model::from_urdf_str(&text).expect_err(to);
+        assert!(e.to_string().contains("implausib"), "{e}");
+        assert!(e.location().is_some_and(|l| l.line.is_some()), "{e:?}");
+    }
+}
+
+/// Finite but absurd states overflow; the kernels say so instead of
+/// returning inf.
+#[test]
+fn regression_overflowing_state_is_a_typed_error() {
+    let m = Model::from_urdf_str(UR5).unwrap();
+    let mut d = m.data();
+    let q = [0.0; 6];
+    let qd = [1e200; 6];
+    assert!(matches!(
+        rnea(&m, &mut d, &q, &qd, &q),
+        Err(armctl_dynamics::DynamicsError::NonFiniteResult { kernel: "rnea" })
+    ));
+    assert!(aba(&m, &mut d, &q, &qd, &q).is_err());
 }
 
 #[test]

@@ -1,0 +1,124 @@
+//! Criterion benchmarks of the kernels on UR5 and Panda, per call, cycling
+//! over 256 fixed pseudo-random states (q ∈ [−3, 3], q̇, q̈, τ ∈ [−1, 1], as
+//! the Pinocchio peer harness draws them). Names are `robot/kernel`.
+
+use std::hint::black_box;
+
+use armctl_dynamics::{
+    aba, coriolis_matrix, crba, forward_kinematics, frame_jacobian, gravity, rnea, Model, ReferenceFrame,
+};
+use criterion::{criterion_group, criterion_main, Criterion};
+
+const STATES: usize = 256;
+
+/// A fixed SplitMix64 stream mapped to [lo, hi).
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self, lo: f64, hi: f64) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+struct States {
+    q: Vec<Vec<f64>>,
+    v: Vec<Vec<f64>>,
+    a: Vec<Vec<f64>>,
+}
+
+fn states(n: usize) -> States {
+    let mut r = Rng(0x5EED);
+    let mut draw = |lo, hi| -> Vec<Vec<f64>> {
+        (0..STATES)
+            .map(|_| (0..n).map(|_| r.next(lo, hi)).collect())
+            .collect()
+    };
+    States {
+        q: draw(-3.0, 3.0),
+        v: draw(-1.0, 1.0),
+        a: draw(-1.0, 1.0),
+    }
+}
+
+fn bench_robot(c: &mut Criterion, label: &str, model: &Model) {
+    let s = states(model.nv());
+    let mut d = model.data();
+    let tip = model.tip();
+    let mut k = 0usize;
+    let mut next = move || {
+        k = (k + 1) & (STATES - 1);
+        k
+    };
+    c.bench_function(&format!("{label}/rnea"), |b| {
+        b.iter(|| {
+            let i = next();
+            black_box(rnea(model, &mut d, &s.q[i], &s.v[i], &s.a[i]).unwrap()[0])
+        })
+    });
+    c.bench_function(&format!("{label}/crba"), |b| {
+        b.iter(|| {
+            let i = next();
+            black_box(crba(model, &mut d, &s.q[i]).unwrap()[(0, 0)])
+        })
+    });
+    c.bench_function(&format!("{label}/aba"), |b| {
+        b.iter(|| {
+            let i = next();
+            black_box(aba(model, &mut d, &s.q[i], &s.v[i], &s.a[i]).unwrap()[0])
+        })
+    });
+    c.bench_function(&format!("{label}/fk"), |b| {
+        b.iter(|| {
+            let i = next();
+            forward_kinematics(model, &mut d, &s.q[i]).unwrap();
+            black_box(d.body_poses[0].translation.x)
+        })
+    });
+    c.bench_function(&format!("{label}/jacobian"), |b| {
+        b.iter(|| {
+            let i = next();
+            black_box(
+                frame_jacobian(model, &mut d, &s.q[i], tip, ReferenceFrame::WorldAligned).unwrap()[(0, 0)],
+            )
+        })
+    });
+    c.bench_function(&format!("{label}/gravity"), |b| {
+        b.iter(|| {
+            let i = next();
+            black_box(gravity(model, &mut d, &s.q[i]).unwrap()[0])
+        })
+    });
+    c.bench_function(&format!("{label}/coriolis_matrix"), |b| {
+        b.iter(|| {
+            let i = next();
+            black_box(coriolis_matrix(model, &mut d, &s.q[i], &s.v[i]).unwrap()[(0, 0)])
+        })
+    });
+}
+
+fn benches(c: &mut Criterion) {
+    let dir = env!("CARGO_MANIFEST_DIR");
+    let ur5 = Model::from_urdf_file(format!("{dir}/urdf/ur5.urdf"))
+        .unwrap()
+        .with_tip("tool0")
+        .unwrap();
+    let panda = Model::from_urdf_file(format!("{dir}/urdf/panda.urdf"))
+        .unwrap()
+        .with_tip("panda_hand")
+        .unwrap();
+    bench_robot(c, "ur5", &ur5);
+    bench_robot(c, "panda", &panda);
+}
+
+criterion_group! {
+    name = dynamics;
+    config = Criterion::default()
+        .warm_up_time(std::time::Duration::from_millis(500))
+        .measurement_time(std::time::Duration::from_secs(2));
+    targets = benches
+}
+criterion_main!(dynamics);
