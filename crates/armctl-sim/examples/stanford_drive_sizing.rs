@@ -42,14 +42,14 @@ fn main() {
     );
     println!("|---|---|---|---|---|---|---|---|");
     let motors = presets::stanford();
-    for i in 0..n {
-        let p = sizing::peak_voltage(&demand, i, &motors[i]);
+    for (i, motor) in motors.iter().enumerate() {
+        let p = sizing::peak_voltage(&demand, i, motor);
         println!(
             "| {} | {:.4} | {:.4} | {} | {:.1} | {:.1} | {:.2} | {:.0} |",
             i + 1,
-            motors[i].torque_constant,
-            motors[i].resistance,
-            motors[i].gear_ratio,
+            motor.torque_constant,
+            motor.resistance,
+            motor.gear_ratio,
             p.back_emf,
             p.total,
             40.0 / p.total,

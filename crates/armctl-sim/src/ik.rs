@@ -83,20 +83,32 @@ fn solve(
     orientation: Option<&UnitQuaternion<f64>>,
     seed: &[f64],
 ) -> Result<Vec<f64>, String> {
+    // Levenberg–Marquardt on the DLS step: λ shrinks on success, grows on
+    // failure, so wrist singularities (q₅ = 0) do not stall the solve.
     let rows = if orientation.is_some() { 6 } else { 3 };
     let mut q = seed.to_vec();
+    let mut trial = q.clone();
     let mut e = DVector::zeros(rows);
+    let mut e_trial = DVector::zeros(rows);
+    task_error(model, data, &q, target, orientation, &mut e)?;
+    let mut lambda = 1e-2;
     for _ in 0..MAX_ITER {
-        task_error(model, data, &q, target, orientation, &mut e)?;
         if e.norm() < TOL {
             return Ok(q);
         }
         let j = jacobian(model, data, &q, rows)?;
-        let dq = dls(&j, &e, LAMBDA)?;
-        // limit the step so a far seed does not fling the joints around
+        let dq = dls(&j, &e, lambda)?;
         let scale = (MAX_STEP / dq.amax()).min(1.0);
         for i in 0..q.len() {
-            q[i] += scale * dq[i];
+            trial[i] = q[i] + scale * dq[i];
+        }
+        task_error(model, data, &trial, target, orientation, &mut e_trial)?;
+        if e_trial.norm() < e.norm() {
+            q.copy_from_slice(&trial);
+            e.copy_from(&e_trial);
+            lambda = (lambda / 3.0).max(LAMBDA);
+        } else {
+            lambda = (lambda * 4.0).min(10.0);
         }
     }
     task_error(model, data, &q, target, orientation, &mut e)?;
@@ -113,10 +125,34 @@ fn solve(
     }
 }
 
+/// Position-only solve from `seed`, retried with the base joint turned
+/// towards the target (and 90°, 180° from it) when the seed is in a local
+/// minimum of the residual.
+fn reach(model: &Model, data: &mut Data, target: &Vector3<f64>, seed: &[f64]) -> Result<Vec<f64>, String> {
+    let first = solve(model, data, target, None, seed);
+    if first.is_ok() || seed.is_empty() {
+        return first;
+    }
+    let az = target.y.atan2(target.x);
+    for turn in [
+        0.0,
+        std::f64::consts::PI,
+        std::f64::consts::FRAC_PI_2,
+        -std::f64::consts::FRAC_PI_2,
+    ] {
+        let mut s = seed.to_vec();
+        s[0] = az + turn;
+        if let Ok(q) = solve(model, data, target, None, &s) {
+            return Ok(q);
+        }
+    }
+    first
+}
+
 /// Joint positions putting the tip at `target` (position only), from `seed`.
 pub fn position_ik(model: &Model, target: Vector3<f64>, seed: &[f64]) -> Result<Vec<f64>, String> {
     let mut data = model.data();
-    let mut q = solve(model, &mut data, &target, None, seed)?;
+    let mut q = reach(model, &mut data, &target, seed)?;
     wrap_revolute(model, &mut q);
     Ok(q)
 }

@@ -1247,8 +1247,8 @@ pub fn build(loaded: &Loaded) -> Result<Built, SimError> {
 
     // controller: kinds and adapters checked before it is built
     let c = &sc.controller;
-    check_subtables(c)?;
     let (reads, writes) = controller_io(&c.kind)?;
+    check_subtables(c)?;
     let adapter = one_of(
         "controller.adapter",
         c.adapter.as_deref(),

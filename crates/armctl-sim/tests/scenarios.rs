@@ -1,0 +1,181 @@
+//! Scenario files: every shipped example builds; bad input is rejected
+//! before the run with the key (and line/column) named; the same scenario
+//! twice gives a byte-identical log; a diverging run names the time step
+//! and joint and keeps its partial log.
+
+use armctl_sim::scenario::{self, build, load_str, load_with_overrides};
+use std::path::{Path, PathBuf};
+
+fn examples_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples")
+}
+
+fn example_files() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(examples_dir())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn every_shipped_example_builds() {
+    let files = example_files();
+    assert!(!files.is_empty());
+    for f in files {
+        let loaded = scenario::load(&f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        if loaded.scenario.robot.model.ends_with(".toml") {
+            continue;
+        }
+        build(&loaded).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+    }
+}
+
+const PD: &str = r#"
+seed = 3
+[robot]
+model = "puma560"
+[plant]
+dt_s = 0.0025
+[plant.drive]
+motors = "puma560"
+[plant.sensors]
+position_sigma_revolute_rad = 0.001
+velocity_sigma_revolute_rad_s = 0.002
+[controller]
+kind = "pd_gravity"
+period_s = 0.01
+[controller.pd]
+kp = [200, 200, 200, 20, 20, 20]
+kv = [20, 20, 20, 2, 2, 2]
+[reference]
+path = "joint_quintic"
+q_start = [0, 0, 0, 0, 0, 0]
+q_target = [0.3, -0.4, 0.5, 0.2, 0.3, -0.2]
+duration_s = 0.5
+hold_s = 0.2
+"#;
+
+fn err_of(text: &str) -> String {
+    match load_str(text, "t.toml", Path::new(".")) {
+        Err(e) => e.to_string(),
+        Ok(l) => match build(&l) {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("accepted:\n{text}"),
+        },
+    }
+}
+
+#[test]
+fn bad_input_is_rejected_before_the_run() {
+    let cases: &[(&str, &str, &str)] = &[
+        (
+            "kind = \"pd_gravity\"",
+            "kind = \"pid\"",
+            "unknown controller `pid`",
+        ),
+        ("model = \"puma560\"", "model = \"puma9000\"", "unknown robot"),
+        (
+            "period_s = 0.01",
+            "period_s = 0.001",
+            "longer than the controller period",
+        ),
+        ("period_s = 0.01", "period_s = 0.011", "not a whole multiple"),
+        (
+            "position_sigma_revolute_rad = 0.001",
+            "position_sigma_revolute_rad = -0.001",
+            "position_sigma_revolute_rad",
+        ),
+        (
+            "kp = [200, 200, 200, 20, 20, 20]",
+            "kp = [200, nan, 200, 20, 20, 20]",
+            "controller.pd.kp[1]",
+        ),
+        (
+            "kp = [200, 200, 200, 20, 20, 20]",
+            "kp = [200, 200]",
+            "has 2 entries",
+        ),
+        ("duration_s = 0.5", "duration_s = 0.5\nspeed = 3", "t.toml:23:1"),
+        ("hold_s = 0.2", "hold_s = \"long\"", "t.toml:23:10"),
+    ];
+    for (from, to, expect) in cases {
+        assert!(PD.contains(from), "{from}");
+        let e = err_of(&PD.replacen(from, to, 1));
+        assert!(
+            e.contains(expect),
+            "`{to}`: got `{e}`, expected it to mention `{expect}`"
+        );
+    }
+    // a voltage law on a torque plant without an adapter
+    let stc = PD
+        .replace("kind = \"pd_gravity\"", "kind = \"koivo_guo_siso\"")
+        .replace(
+            "[controller.pd]\nkp = [200, 200, 200, 20, 20, 20]\nkv = [20, 20, 20, 2, 2, 2]",
+            "",
+        );
+    let e = err_of(&stc);
+    assert!(e.contains("outputs Voltage but the plant takes Torque"), "{e}");
+    // … and with the adapter (and motors to emulate) it builds
+    let adapted = stc.replace(
+        "period_s = 0.01",
+        "period_s = 0.01\nadapter = \"voltage_to_torque\"",
+    );
+    build(&load_str(&adapted, "t.toml", Path::new(".")).unwrap()).unwrap();
+}
+
+#[test]
+fn same_scenario_twice_gives_byte_identical_log() {
+    let run = || {
+        let l = load_str(PD, "pd.toml", Path::new(".")).unwrap();
+        let out = scenario::run(&l).unwrap();
+        assert!(out.is_ok(), "{:?}", out.summary.error);
+        out.log.to_csv()
+    };
+    let (a, b) = (run(), run());
+    assert!(a.len() > 1000);
+    assert_eq!(a, b);
+    // and the noise really is there (a different seed changes the log)
+    let l = load_str(&PD.replace("seed = 3", "seed = 4"), "pd.toml", Path::new(".")).unwrap();
+    assert_ne!(scenario::run(&l).unwrap().log.to_csv(), a);
+}
+
+#[test]
+fn koivo_guo_example_is_deterministic_with_overrides() {
+    let f = examples_dir().join("koivo_guo_line_siso.toml");
+    let ov = vec![("sim.duration_s".to_string(), toml::Value::Float(0.3))];
+    let a = scenario::run(&load_with_overrides(&f, &ov).unwrap()).unwrap();
+    let b = scenario::run(&load_with_overrides(&f, &ov).unwrap()).unwrap();
+    assert_eq!(a.log.to_csv(), b.log.to_csv());
+    assert_eq!(a.log.len(), 31);
+}
+
+#[test]
+fn divergence_names_step_and_joint_and_keeps_partial_log() {
+    // absurd gains at a slow sample rate: the sampled loop is unstable
+    let text = PD
+        .replace("kp = [200, 200, 200, 20, 20, 20]", "kp = 1e6")
+        .replace("kv = [20, 20, 20, 2, 2, 2]", "kv = 1e5")
+        .replace("hold_s = 0.2", "hold_s = 5.0");
+    let l = load_str(&text, "div.toml", Path::new(".")).unwrap();
+    let out = scenario::run(&l).unwrap();
+    assert_eq!(out.summary.status, "diverged", "{:?}", out.summary.error);
+    let e = out.summary.error.unwrap();
+    assert!(e.contains("plant step") && e.contains("joint"), "{e}");
+    assert!(out.log.len() > 0 && out.log.len() < 571, "{} rows", out.log.len());
+}
+
+#[test]
+fn summary_has_halves_parts_and_settling() {
+    let text = format!("{PD}\n[metrics]\nsettling_time_s = 0.3\nwindows_s = [[0.0, 0.1]]\nwithin_m = 0.01\n");
+    let out = scenario::run(&load_str(&text, "pd.toml", Path::new(".")).unwrap()).unwrap();
+    let s = &out.summary;
+    assert_eq!(s.parts.len(), 2);
+    assert!(s.after_settling.is_some());
+    assert_eq!(s.windows.len(), 1);
+    assert_eq!(s.first_half.samples + s.second_half.samples, s.all.samples);
+    let json = serde_json::to_string(s).unwrap();
+    assert!(json.contains("\"first_half\""));
+}
