@@ -137,23 +137,24 @@ pub(crate) fn plan(
     }
     match forgetting {
         Forgetting::Exponential => {
-            // Koivo–Guo (12): P(k) = [P − g gᵀ/(μ + r)] / μ.
-            let den = mu + r;
-            let tr_minus = trace - gg / den;
-            let mut mu_eff = mu;
-            let mut ceiling_active = false;
-            if tr_minus > ceiling * mu {
-                mu_eff = (tr_minus / ceiling).min(1.0);
-                ceiling_active = true;
-            }
-            let scale = 1.0 / mu_eff;
+            // Koivo–Guo (12): P(k) = [P − g gᵀ/(μ + r)] / μ. Two independent
+            // divisions on the common path (they dominate the latency at p = 4).
+            let inv_den = 1.0 / (mu + r);
+            let tr_minus = trace - gg * inv_den;
+            let (mu_eff, scale, kscale, ceiling_active) = if tr_minus > ceiling * mu {
+                let mu_eff = (tr_minus / ceiling).min(1.0);
+                let scale = 1.0 / mu_eff;
+                // P(k)φ = (g − g r/den)/μ_eff = g μ / (den μ_eff)
+                (mu_eff, scale, mu * inv_den * scale, true)
+            } else {
+                (mu, 1.0 / mu, inv_den, false)
+            };
             Some(Plan {
                 alpha0: mu,
                 scale,
                 extra: 0.0,
-                coef: scale / den,
-                // P(k)φ = (g − g r/den)/μ_eff = g μ / (den μ_eff)
-                kscale: mu / (den * mu_eff),
+                coef: scale * inv_den,
+                kscale,
                 mu_eff,
                 ceiling_active,
             })
