@@ -1,59 +1,114 @@
-//! Figures from logged series: joint tracking (actual vs nominal), hand
-//! error, commands, parameters, as `armctl-plot` figures.
+//! Figures from scenario logs: joint tracking (actual vs nominal), commands,
+//! estimated parameters, hand error and hand path, as `armctl-plot` figures.
 
+use crate::model::FigureOut;
+use crate::scenarios::{self, Run};
 use armctl_plot::{Figure, Panel, Series};
 
-/// One panel per listed joint: actual (solid) against nominal (dashed).
-/// `q[i]` / `q_ref[i]` are joint `i`'s series; `units[i]` is "rad" or "m".
-pub fn joint_tracking(
-    title: &str,
-    t: &[f64],
-    q: &[Vec<f64>],
-    q_ref: &[Vec<f64>],
-    joints: &[usize],
-    units: &[&str],
-) -> Figure {
+/// One panel per listed joint (0-based): actual (solid) against nominal (dashed).
+pub fn joint_tracking(title: &str, run: &Run, joints: &[usize]) -> Figure {
+    let t = scenarios::times(&run.log);
     let mut fig = Figure::new(title, "time (s)");
     for &j in joints {
+        let (q, q_ref) = scenarios::joint(&run.log, j);
         fig = fig.panel(
-            Panel::new(format!("q{} ({})", j + 1, units[j]))
+            Panel::new(format!("q{} ({})", j + 1, scenarios::unit(&run.log, j)))
                 .title(format!("joint {}", j + 1))
-                .series(Series::new("actual", t.to_vec(), q[j].clone()))
-                .series(Series::new("nominal", t.to_vec(), q_ref[j].clone()).dashed()),
+                .series(Series::new("actual", t.clone(), q))
+                .series(Series::new("nominal", t.clone(), q_ref).dashed()),
+        );
+    }
+    if joints.len() > 3 {
+        fig.height = 60 + 200 * joints.len() as u32;
+    }
+    fig
+}
+
+/// Applied commands of every joint, one panel.
+pub fn commands(title: &str, run: &Run, unit: &str) -> Figure {
+    let t = scenarios::times(&run.log);
+    let series = (0..run.log.layout.n)
+        .map(|j| {
+            Series::new(
+                format!("joint {}", j + 1),
+                t.clone(),
+                scenarios::applied(&run.log, j),
+            )
+        })
+        .collect();
+    Figure::single(title, "time (s)", format!("applied command ({unit})"), series)
+}
+
+/// Estimated controller parameters, one panel per kind (a², b⁰, b¹, h).
+pub fn parameters(title: &str, run: &Run) -> Option<Figure> {
+    let groups = scenarios::parameter_groups(&run.log);
+    if groups.is_empty() || run.log.len() < 2 {
+        return None;
+    }
+    let t = scenarios::times(&run.log);
+    let mut fig = Figure::new(title, "time (s)");
+    for (kind, series) in &groups {
+        let mut panel = Panel::new(format!("{kind} estimate")).title(kind.clone());
+        for (name, y) in series {
+            panel = panel.series(Series::new(name.clone(), t.clone(), y.clone()));
+        }
+        fig = fig.panel(panel);
+    }
+    Some(fig)
+}
+
+/// Hand position error against time for several runs (log-y when `log_y`).
+pub fn hand_errors(title: &str, runs: &[(String, &Run)], log_y: bool) -> Figure {
+    let mut panel = Panel::new(if log_y {
+        "hand error (m, floored at 1e-7)"
+    } else {
+        "hand error (m)"
+    });
+    for (name, run) in runs {
+        let t = scenarios::times(&run.log);
+        let mut e = scenarios::hand_error(&run.log);
+        if log_y {
+            for v in &mut e {
+                *v = v.max(1e-7);
+            }
+        }
+        panel = panel.series(Series::new(name.clone(), t, e));
+    }
+    if log_y {
+        panel = panel.log_y();
+    }
+    Figure::new(title, "time (s)").panel(panel)
+}
+
+/// Hand position x, y, z (actual solid, reference dashed), three panels.
+pub fn hand_path(title: &str, run: &Run) -> Figure {
+    let t = scenarios::times(&run.log);
+    let mut fig = Figure::new(title, "time (s)");
+    for (c, axis) in ["x", "y", "z"].iter().enumerate() {
+        let (p, p_ref) = scenarios::hand(&run.log, c);
+        fig = fig.panel(
+            Panel::new(format!("{axis} (m)"))
+                .series(Series::new("hand", t.clone(), p))
+                .series(Series::new("reference", t.clone(), p_ref).dashed()),
         );
     }
     fig
 }
 
-/// One panel with one line per named series (e.g. commands of every joint).
-pub fn lines(title: &str, x_label: &str, y_label: &str, x: &[f64], ys: &[(String, Vec<f64>)]) -> Figure {
-    let series = ys
-        .iter()
-        .map(|(name, y)| Series::new(name.clone(), x.to_vec(), y.clone()))
-        .collect();
-    Figure::single(title, x_label, y_label, series)
+/// A figure with a stem and caption.
+pub fn out(stem: &str, caption: impl Into<String>, figure: Figure) -> FigureOut {
+    FigureOut {
+        stem: stem.to_string(),
+        caption: caption.into(),
+        figure,
+    }
 }
 
-/// A one-panel figure with a log-y axis; values are floored at `floor` so a
-/// zero error does not break the axis (the floor is stated in the label).
-pub fn log_lines(
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    x: &[f64],
-    ys: &[(String, Vec<f64>)],
-    floor: f64,
-) -> Figure {
-    let series = ys
-        .iter()
-        .map(|(name, y)| Series::new(name.clone(), x.to_vec(), y.iter().map(|v| v.max(floor)).collect()))
+/// A y-against-x figure of named series (e.g. error against speed).
+pub fn xy(title: &str, x_label: &str, y_label: &str, series: Vec<(String, Vec<f64>, Vec<f64>)>) -> Figure {
+    let s = series
+        .into_iter()
+        .map(|(name, x, y)| Series::new(name, x, y))
         .collect();
-    let mut fig = Figure::single(
-        title,
-        x_label,
-        format!("{y_label} (floored at {floor:e})"),
-        series,
-    );
-    fig.panels[0].log_y = true;
-    fig
+    Figure::single(title, x_label, y_label, s)
 }

@@ -1,44 +1,442 @@
 //! Koivo–Guo experiments: the Stanford arm behind voltage-driven DC motors,
-//! SISO and block-MIMO self-tuning control on the paper's two hand paths.
+//! SISO and block-MIMO self-tuning control on the paper's two hand paths,
+//! and the baselines on the same tasks.
 
 use super::Method;
+use crate::figures;
 use crate::model::{Ctx, Outcome, RunFailure};
+use crate::scenarios::{self, float, string, Run};
 
-fn pending(what: &str) -> Result<Outcome, RunFailure> {
-    Err(RunFailure(format!(
-        "{what}: not wired yet (waiting for armctl_sim::scenario)"
-    )))
+/// 10 σ of the Koivo–Guo measurement noise: 0.05 rad (revolute).
+pub const SETTLED_REVOLUTE_RAD: f64 = 10.0 * 0.005;
+/// 10 σ of the Koivo–Guo measurement noise: 0.5 in (prismatic), in m.
+pub const SETTLED_PRISMATIC_M: f64 = 10.0 * 0.05 * 0.0254;
+
+/// The scenario of a task for a method, and the overrides that select the task.
+fn task_file(task: &str, method: Method) -> (&'static str, Vec<scenarios::Override>) {
+    let path = |p: &str| vec![string("reference.path", p)];
+    match (task, method) {
+        ("line", Method::Paper) => ("kg_line_siso.toml", vec![]),
+        ("circle", Method::Paper) => ("kg_circle_siso.toml", vec![]),
+        (t, Method::JointPdIk) => ("kg_joint_pd.toml", path(&format!("koivo_guo_{t}"))),
+        (t, Method::ComputedTorque) => ("kg_computed_torque.toml", path(&format!("koivo_guo_{t}"))),
+        (t, Method::Paper) => unreachable!("no paper scenario for {t}"),
+    }
+}
+
+/// Checks the convergence criterion ([`super::KG_CONVERGENCE`]); returns the
+/// reasons it fails.
+pub fn convergence_failures(run: &Run) -> Vec<String> {
+    let mut why = Vec::new();
+    if let Some(e) = run.error() {
+        why.push(format!("the run stopped: {e}"));
+        return why;
+    }
+    let s = &run.summary;
+    for j in 0..s.joint_names.len() {
+        let (a, b) = (
+            s.first_half.rms_error_per_joint[j],
+            s.second_half.rms_error_per_joint[j],
+        );
+        if b > a {
+            why.push(format!(
+                "joint {}: RMS error grew from {a:.4} (first half) to {b:.4} (second half)",
+                j + 1
+            ));
+        }
+        let limit = if run.log.prismatic[j] {
+            SETTLED_PRISMATIC_M
+        } else {
+            SETTLED_REVOLUTE_RAD
+        };
+        let f = s.all.final_error_per_joint[j];
+        if f > limit {
+            why.push(format!(
+                "joint {}: final error {f:.4} {} > {limit:.4}",
+                j + 1,
+                scenarios::unit(&run.log, j)
+            ));
+        }
+    }
+    why
+}
+
+/// The standard Koivo–Guo metrics of a run, with `prefix` on every name.
+pub fn tracking_metrics(out: &mut Outcome, run: &Run, prefix: &str) {
+    let s = &run.summary;
+    out.list(
+        &format!("{prefix}rms_error_first_half_per_joint"),
+        s.first_half.rms_error_per_joint.clone(),
+    );
+    out.list(
+        &format!("{prefix}rms_error_second_half_per_joint"),
+        s.second_half.rms_error_per_joint.clone(),
+    );
+    out.list(
+        &format!("{prefix}max_error_per_joint"),
+        s.all.max_error_per_joint.clone(),
+    );
+    out.list(
+        &format!("{prefix}final_error_per_joint"),
+        s.all.final_error_per_joint.clone(),
+    );
+    out.number(&format!("{prefix}max_hand_error_m"), s.all.max_hand_error_m);
+    out.number(&format!("{prefix}saturated_fraction"), s.all.saturated_fraction);
+}
+
+fn warnings_and_status(out: &mut Outcome, run: &Run) {
+    for w in &run.summary.warnings {
+        out.note(format!("Simulator warning ({}): {w}", run.file));
+    }
+    if let Some(e) = run.error() {
+        out.note(format!(
+            "Run `{}` stopped at t = {:.4} s after {} samples: {e}",
+            run.file, run.summary.simulated_s, run.summary.samples
+        ));
+    }
+}
+
+/// The figures of a tracking run: Fig. 3 (joints 3 and 4), all joints,
+/// commands, and the estimated parameters when the controller has any.
+fn tracking_figures(out: &mut Outcome, run: &Run, what: &str) {
+    if run.log.len() < 2 {
+        return;
+    }
+    out.figures.push(figures::out(
+        "joints_3_4",
+        format!("{what}: joints 3 (prismatic, m) and 4 (rad), actual against nominal — the paper's Fig. 3"),
+        figures::joint_tracking(&format!("{what}: joints 3 and 4"), run, &[2, 3]),
+    ));
+    let all: Vec<usize> = (0..run.log.layout.n).collect();
+    out.figures.push(figures::out(
+        "joints_all",
+        format!("{what}: every joint, actual against nominal"),
+        figures::joint_tracking(&format!("{what}: all joints"), run, &all),
+    ));
+    out.figures.push(figures::out(
+        "commands",
+        format!("{what}: applied motor voltages (after the ±40 V limit)"),
+        figures::commands(&format!("{what}: commands"), run, "V"),
+    ));
+    if let Some(f) = figures::parameters(&format!("{what}: estimated parameters"), run) {
+        out.figures.push(figures::out(
+            "parameters",
+            format!("{what}: the estimates θ̂ = (â², b̂⁰, b̂¹, ĥ) of every joint's model (22)"),
+            f,
+        ));
+    }
+}
+
+fn method_name(m: Method) -> &'static str {
+    match m {
+        Method::Paper => "SISO STC",
+        Method::JointPdIk => "joint PD (IK reference)",
+        Method::ComputedTorque => "computed torque (IK reference)",
+    }
+}
+
+fn tracking_task(ctx: &Ctx, task: &str, method: Method, id: &str) -> Result<Outcome, RunFailure> {
+    let (file, ov) = task_file(task, method);
+    let run = scenarios::run(ctx, file, &ov)?;
+    let mut out = Outcome {
+        setup: format!(
+            "{}: Stanford arm ({} samples, T = {} ms, plant step {} ms), {}.",
+            run.describe(),
+            run.summary.samples,
+            run.summary.period_s * 1e3,
+            run.summary.dt_s * 1e3,
+            method_name(method)
+        ),
+        pass: true,
+        ..Outcome::default()
+    };
+    tracking_metrics(&mut out, &run, "");
+    warnings_and_status(&mut out, &run);
+    for why in convergence_failures(&run) {
+        out.fail(why);
+    }
+    tracking_figures(&mut out, &run, &format!("{} — {}", method_name(method), task));
+    scenarios::write_log(ctx, &mut out, id, &run.log)?;
+    Ok(out)
 }
 
 /// `koivo_guo_line` and its baselines.
-pub fn line(_ctx: &Ctx, _m: Method) -> Result<Outcome, RunFailure> {
-    pending("koivo_guo_line")
+pub fn line(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
+    tracking_task(ctx, "line", m, &format!("koivo_guo_line{}", m.suffix()))
 }
+
 /// `koivo_guo_circle` and its baselines.
-pub fn circle(_ctx: &Ctx, _m: Method) -> Result<Outcome, RunFailure> {
-    pending("koivo_guo_circle")
+pub fn circle(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
+    tracking_task(ctx, "circle", m, &format!("koivo_guo_circle{}", m.suffix()))
 }
-/// `koivo_guo_line_literal`.
-pub fn line_literal(_ctx: &Ctx) -> Result<Outcome, RunFailure> {
-    pending("koivo_guo_line_literal")
+
+/// `koivo_guo_line_literal`: both readings of "the paper's exact settings"
+/// at the first sample's 0/0 — stop with an error, or command zero and go on.
+pub fn line_literal(ctx: &Ctx) -> Result<Outcome, RunFailure> {
+    let stop = scenarios::run(ctx, "kg_line_literal.toml", &[])?;
+    let go_on = scenarios::run(
+        ctx,
+        "kg_line_literal.toml",
+        &[string("controller.stc.on_degenerate", "zero_command")],
+    )?;
+    let mut out = Outcome {
+        setup: format!(
+            "{} (reading A: the 0/0 of (24) is an error), and {} (reading B: command 0 V at 0/0 and continue). Everything else as koivo_guo_line.",
+            stop.describe(),
+            go_on.describe()
+        ),
+        pass: true,
+        ..Outcome::default()
+    };
+    out.number("samples_run", stop.summary.samples as f64);
+    out.number("simulated_s", stop.summary.simulated_s);
+    out.number("zero_command_samples_run", go_on.summary.samples as f64);
+    out.number("zero_command_simulated_s", go_on.summary.simulated_s);
+    if go_on.log.len() >= 2 {
+        tracking_metrics(&mut out, &go_on, "zero_command_");
+    }
+    warnings_and_status(&mut out, &stop);
+    warnings_and_status(&mut out, &go_on);
+    match stop.error() {
+        Some(e) => out.fail(format!("reading A stops: {e}")),
+        None => {
+            for why in convergence_failures(&stop) {
+                out.fail(format!("reading A: {why}"));
+            }
+        }
+    }
+    for why in convergence_failures(&go_on) {
+        out.fail(format!("reading B: {why}"));
+    }
+    tracking_figures(&mut out, &go_on, "Paper's literal settings, 0 V at 0/0");
+    scenarios::write_log(
+        ctx,
+        &mut out,
+        "koivo_guo_line_literal_error_at_degenerate",
+        &stop.log,
+    )?;
+    scenarios::write_log(ctx, &mut out, "koivo_guo_line_literal_zero_command", &go_on.log)?;
+    Ok(out)
 }
-/// `koivo_guo_repeat`.
-pub fn repeat(_ctx: &Ctx) -> Result<Outcome, RunFailure> {
-    pending("koivo_guo_repeat")
+
+/// `koivo_guo_repeat`: RMS over the revolute joints per out-and-back cycle.
+pub fn repeat(ctx: &Ctx) -> Result<Outcome, RunFailure> {
+    let run = scenarios::run(ctx, "kg_repeat.toml", &[])?;
+    let mut out = Outcome {
+        setup: format!(
+            "{}: SISO STC (guarded), the line out and back 5 times, estimator never reset ({} samples).",
+            run.describe(),
+            run.summary.samples
+        ),
+        pass: true,
+        ..Outcome::default()
+    };
+    let per: Vec<f64> = run
+        .summary
+        .repeats
+        .iter()
+        .map(|w| w.metrics.rms_error_revolute_rad)
+        .collect();
+    out.list("rms_error_per_repeat_rad", per.clone());
+    out.list(
+        "max_error_per_repeat_rad",
+        run.summary
+            .repeats
+            .iter()
+            .map(|w| w.metrics.max_error_revolute_rad)
+            .collect(),
+    );
+    warnings_and_status(&mut out, &run);
+    if let Some(e) = run.error() {
+        out.fail(format!("the run stopped: {e}"));
+    }
+    if per.len() < 2 {
+        out.fail(format!("only {} repeat window(s) completed", per.len()));
+    } else {
+        for (k, r) in per.iter().enumerate().skip(1) {
+            if *r > per[0] {
+                out.fail(format!(
+                    "repeat {} RMS {r:.4} rad > first repeat {:.4} rad",
+                    k + 1,
+                    per[0]
+                ));
+            }
+        }
+    }
+    tracking_figures(&mut out, &run, "SISO STC, 5 repeats");
+    scenarios::write_log(ctx, &mut out, "koivo_guo_repeat", &run.log)?;
+    Ok(out)
 }
-/// `koivo_guo_payload`.
-pub fn payload(_ctx: &Ctx) -> Result<Outcome, RunFailure> {
-    pending("koivo_guo_payload")
+
+/// `koivo_guo_payload`: the line with 0–4 lb at the hand.
+pub fn payload(ctx: &Ctx) -> Result<Outcome, RunFailure> {
+    let mut out = Outcome {
+        pass: true,
+        ..Outcome::default()
+    };
+    let mut max_err = Vec::new();
+    let mut runs = Vec::new();
+    for lb in [0.0, 1.0, 2.0, 3.0, 4.0] {
+        let run = scenarios::run(ctx, "kg_line_siso.toml", &[float("plant.payload_lb", lb)])?;
+        warnings_and_status(&mut out, &run);
+        if let Some(e) = run.error() {
+            out.fail(format!("{lb} lb: the run stopped: {e}"));
+        }
+        max_err.push(run.summary.all.max_error_revolute_rad);
+        runs.push((lb, run));
+    }
+    out.setup = format!(
+        "`xtask/scenarios/kg_line_siso.toml` with `plant.payload_lb` = 0, 1, 2, 3, 4 (a point mass at the hand, unknown to the controller); SISO STC (guarded), T = {} ms.",
+        runs[0].1.summary.period_s * 1e3
+    );
+    out.list("payloads_lb", vec![0.0, 1.0, 2.0, 3.0, 4.0]);
+    out.list("max_error_per_payload_rad", max_err.clone());
+    out.list(
+        "rms_error_per_payload_rad",
+        runs.iter()
+            .map(|(_, r)| r.summary.all.rms_error_revolute_rad)
+            .collect(),
+    );
+    let (lo, hi) = max_err
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+    out.number("max_over_min_ratio", hi / lo);
+    if hi > 1.5 * lo {
+        out.fail(format!(
+            "largest max error {hi:.4} rad > 1.5 × smallest {lo:.4} rad"
+        ));
+    }
+    // Joint 4 (revolute) of every payload against the nominal.
+    let t = scenarios::times(&runs[0].1.log);
+    let (_, nominal) = scenarios::joint(&runs[0].1.log, 3);
+    let mut panel = armctl_plot::Panel::new("q4 (rad)");
+    for (lb, run) in &runs {
+        let (q, _) = scenarios::joint(&run.log, 3);
+        panel = panel.series(armctl_plot::Series::new(
+            format!("{lb} lb"),
+            scenarios::times(&run.log),
+            q,
+        ));
+    }
+    panel = panel.series(armctl_plot::Series::new("nominal", t, nominal).dashed());
+    out.figures.push(figures::out(
+        "joint4_payloads",
+        "Joint 4 for payloads 0–4 lb against the nominal (SISO STC, line)",
+        armctl_plot::Figure::new("Payload 0–4 lb: joint 4", "time (s)").panel(panel),
+    ));
+    for (lb, run) in &runs {
+        scenarios::write_log(ctx, &mut out, &format!("koivo_guo_payload_{lb}lb"), &run.log)?;
+    }
+    Ok(out)
 }
+
+fn mimo(ctx: &Ctx, task: &str) -> Result<Outcome, RunFailure> {
+    let ov = if task == "circle" {
+        vec![string("reference.path", "koivo_guo_circle")]
+    } else {
+        vec![]
+    };
+    let run = scenarios::run(ctx, "kg_line_mimo.toml", &ov)?;
+    let siso_file = if task == "circle" {
+        "kg_circle_siso.toml"
+    } else {
+        "kg_line_siso.toml"
+    };
+    let siso = scenarios::run(ctx, siso_file, &[])?;
+    let mut out = Outcome {
+        setup: format!(
+            "{}: block MIMO STC (guarded), groups {{1,2,3}} and {{4,5,6}}; compared with SISO ({}).",
+            run.describe(),
+            siso.describe()
+        ),
+        pass: true,
+        ..Outcome::default()
+    };
+    tracking_metrics(&mut out, &run, "");
+    out.list(
+        "siso_max_error_per_joint",
+        siso.summary.all.max_error_per_joint.clone(),
+    );
+    out.list(
+        "siso_rms_error_second_half_per_joint",
+        siso.summary.second_half.rms_error_per_joint.clone(),
+    );
+    out.number("siso_max_hand_error_m", siso.summary.all.max_hand_error_m);
+    warnings_and_status(&mut out, &run);
+    for why in convergence_failures(&run) {
+        out.fail(why);
+    }
+    tracking_figures(&mut out, &run, &format!("Block MIMO STC — {task}"));
+    scenarios::write_log(ctx, &mut out, &format!("koivo_guo_mimo_{task}"), &run.log)?;
+    Ok(out)
+}
+
 /// `koivo_guo_mimo_line`.
-pub fn mimo_line(_ctx: &Ctx) -> Result<Outcome, RunFailure> {
-    pending("koivo_guo_mimo_line")
+pub fn mimo_line(ctx: &Ctx) -> Result<Outcome, RunFailure> {
+    mimo(ctx, "line")
 }
+
 /// `koivo_guo_mimo_circle`.
-pub fn mimo_circle(_ctx: &Ctx) -> Result<Outcome, RunFailure> {
-    pending("koivo_guo_mimo_circle")
+pub fn mimo_circle(ctx: &Ctx) -> Result<Outcome, RunFailure> {
+    mimo(ctx, "circle")
 }
-/// `koivo_guo_period_sweep`.
-pub fn period_sweep(_ctx: &Ctx) -> Result<Outcome, RunFailure> {
-    pending("koivo_guo_period_sweep")
+
+/// `koivo_guo_period_sweep`: T ∈ {5, 10, 16} ms on the line, plant step 1 ms
+/// (16 ms is not a multiple of the paper's 2.5 ms).
+pub fn period_sweep(ctx: &Ctx) -> Result<Outcome, RunFailure> {
+    let periods = [0.005, 0.010, 0.016];
+    let mut out = Outcome {
+        setup: "`xtask/scenarios/kg_line_siso.toml` with `controller.period_s` = 0.005, 0.010, 0.016 and `plant.dt_s = 0.001` (16 ms is not a whole multiple of the paper's 2.5 ms step; 1 ms divides all three). SISO STC (guarded).".into(),
+        pass: true,
+        ..Outcome::default()
+    };
+    let mut max_err = Vec::new();
+    let mut runs = Vec::new();
+    for t in periods {
+        let run = scenarios::run(
+            ctx,
+            "kg_line_siso.toml",
+            &[float("controller.period_s", t), float("plant.dt_s", 0.001)],
+        )?;
+        warnings_and_status(&mut out, &run);
+        for why in convergence_failures(&run) {
+            out.fail(format!("T = {} ms: {why}", t * 1e3));
+        }
+        max_err.push(run.summary.all.max_error_revolute_rad);
+        runs.push((t, run));
+    }
+    out.list("periods_s", periods.to_vec());
+    out.list("max_error_per_period_rad", max_err);
+    out.list(
+        "rms_error_second_half_per_period_rad",
+        runs.iter()
+            .map(|(_, r)| r.summary.second_half.rms_error_revolute_rad)
+            .collect(),
+    );
+    let mut panel = armctl_plot::Panel::new("q4 (rad)");
+    for (t, run) in &runs {
+        let (q, _) = scenarios::joint(&run.log, 3);
+        panel = panel.series(armctl_plot::Series::new(
+            format!("T = {} ms", t * 1e3),
+            scenarios::times(&run.log),
+            q,
+        ));
+    }
+    let (_, nominal) = scenarios::joint(&runs[0].1.log, 3);
+    panel =
+        panel.series(armctl_plot::Series::new("nominal", scenarios::times(&runs[0].1.log), nominal).dashed());
+    out.figures.push(figures::out(
+        "joint4_periods",
+        "Joint 4 at sample periods 5, 10, 16 ms against the nominal (SISO STC, line)",
+        armctl_plot::Figure::new("Sample period sweep: joint 4", "time (s)").panel(panel),
+    ));
+    for (t, run) in &runs {
+        scenarios::write_log(
+            ctx,
+            &mut out,
+            &format!("koivo_guo_period_{}ms", t * 1e3),
+            &run.log,
+        )?;
+    }
+    Ok(out)
 }
