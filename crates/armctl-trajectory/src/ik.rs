@@ -396,13 +396,11 @@ impl IkSolver {
         if self.step(&gram, small, rows, e, mu) && self.dq.amax() <= self.options.max_step {
             return true;
         }
-        let sigma_min = gram.symmetric_eigenvalues().min().max(0.0).sqrt();
-        let eps = self.options.singular_threshold;
-        let lambda2 = if sigma_min < eps {
-            self.options.max_damping.powi(2) * (1.0 - (sigma_min / eps).powi(2))
-        } else {
-            0.0
-        };
+        let lambda2 = adaptive_damping(
+            gram_sigma_min(&gram),
+            self.options.singular_threshold,
+            self.options.max_damping,
+        );
         self.step(&gram, small, rows, e, mu + lambda2.max(1e-12))
     }
 
@@ -431,73 +429,12 @@ impl IkSolver {
         self.dq.amax() == 0.0
     }
 
-    /// The k×k Gram matrix (J Jᵀ when n ≥ rows, else JᵀJ) padded to 6×6
-    /// with 1 + trace on the unused diagonal, which exceeds every eigenvalue
-    /// of the k×k block, so the smallest eigenvalue of the padded matrix is
-    /// σ²_min of J.
     fn gram(&self, rows: usize) -> (Matrix6<f64>, bool) {
-        let n = self.nv;
-        let mut g = Matrix6::zeros();
-        let small = n < rows;
-        let k = if small { n } else { rows };
-        for r in 0..k {
-            for c in 0..=r {
-                let mut s = 0.0;
-                if small {
-                    for i in 0..rows {
-                        s += self.jac[(i, r)] * self.jac[(i, c)];
-                    }
-                } else {
-                    for i in 0..n {
-                        s += self.jac[(r, i)] * self.jac[(c, i)];
-                    }
-                }
-                g[(r, c)] = s;
-                g[(c, r)] = s;
-            }
-        }
-        let pad = 1.0 + g.trace();
-        for i in k..6 {
-            g[(i, i)] = pad;
-        }
-        (g, small)
+        gram(&self.jac, self.nv, rows)
     }
 
-    /// Δq into `self.dq` for damping `damp`; false if the system is singular.
-    fn step(&mut self, gram: &Matrix6<f64>, small: bool, rows: usize, e: &Vector6<f64>, damp: f64) -> bool {
-        let n = self.nv;
-        let k = if small { n } else { rows };
-        let mut a = *gram;
-        for i in 0..k {
-            a[(i, i)] += damp;
-        }
-        let Some(chol) = a.cholesky() else {
-            return false;
-        };
-        if small {
-            let mut b = Vector6::zeros();
-            for c in 0..n {
-                let mut s = 0.0;
-                for i in 0..rows {
-                    s += self.jac[(i, c)] * e[i];
-                }
-                b[c] = s;
-            }
-            let z = chol.solve(&b);
-            for c in 0..n {
-                self.dq[c] = z[c];
-            }
-        } else {
-            let y = chol.solve(e);
-            for c in 0..n {
-                let mut s = 0.0;
-                for i in 0..rows {
-                    s += self.jac[(i, c)] * y[i];
-                }
-                self.dq[c] = s;
-            }
-        }
-        self.dq.iter().all(|x| x.is_finite())
+    fn step(&mut self, g: &Matrix6<f64>, small: bool, rows: usize, e: &Vector6<f64>, damp: f64) -> bool {
+        damped_step(&self.jac, self.nv, rows, g, small, e, damp, &mut self.dq)
     }
 
     fn min_singular_value(&self, rows: usize) -> f64 {
@@ -559,4 +496,96 @@ fn project(q: &mut DVector<f64>, lower: &DVector<f64>, upper: &DVector<f64>) {
 /// small-angle derivative is −J_ω.
 pub fn orientation_error(target: &UnitQuaternion<f64>, current: &UnitQuaternion<f64>) -> Vector3<f64> {
     (target * current.inverse()).scaled_axis()
+}
+
+/// The k×k Gram matrix (J Jᵀ when n ≥ rows, else JᵀJ) of the first `rows`
+/// rows of `jac`, padded to 6×6 with 1 + trace on the unused diagonal, which
+/// exceeds every eigenvalue of the k×k block, so the smallest eigenvalue of
+/// the padded matrix is σ²_min of J. Returns (matrix, n < rows).
+pub(crate) fn gram(jac: &Matrix6xX<f64>, n: usize, rows: usize) -> (Matrix6<f64>, bool) {
+    let mut g = Matrix6::zeros();
+    let small = n < rows;
+    let k = if small { n } else { rows };
+    for r in 0..k {
+        for c in 0..=r {
+            let mut s = 0.0;
+            if small {
+                for i in 0..rows {
+                    s += jac[(i, r)] * jac[(i, c)];
+                }
+            } else {
+                for i in 0..n {
+                    s += jac[(r, i)] * jac[(c, i)];
+                }
+            }
+            g[(r, c)] = s;
+            g[(c, r)] = s;
+        }
+    }
+    let pad = 1.0 + g.trace();
+    for i in k..6 {
+        g[(i, i)] = pad;
+    }
+    (g, small)
+}
+
+/// σ_min of the task Jacobian from its padded Gram matrix.
+pub(crate) fn gram_sigma_min(g: &Matrix6<f64>) -> f64 {
+    g.symmetric_eigenvalues().min().max(0.0).sqrt()
+}
+
+/// Damped least-squares solve: `out` = Jᵀ (J Jᵀ + d I)⁻¹ e (n ≥ rows) or
+/// (JᵀJ + d I)⁻¹ Jᵀ e (n < rows). False if singular or non-finite.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn damped_step(
+    jac: &Matrix6xX<f64>,
+    n: usize,
+    rows: usize,
+    g: &Matrix6<f64>,
+    small: bool,
+    e: &Vector6<f64>,
+    damp: f64,
+    out: &mut DVector<f64>,
+) -> bool {
+    let k = if small { n } else { rows };
+    let mut a = *g;
+    for i in 0..k {
+        a[(i, i)] += damp;
+    }
+    let Some(chol) = a.cholesky() else {
+        return false;
+    };
+    if small {
+        let mut b = Vector6::zeros();
+        for c in 0..n {
+            let mut s = 0.0;
+            for i in 0..rows {
+                s += jac[(i, c)] * e[i];
+            }
+            b[c] = s;
+        }
+        let z = chol.solve(&b);
+        for c in 0..n {
+            out[c] = z[c];
+        }
+    } else {
+        let y = chol.solve(e);
+        for c in 0..n {
+            let mut s = 0.0;
+            for i in 0..rows {
+                s += jac[(i, c)] * y[i];
+            }
+            out[c] = s;
+        }
+    }
+    out.iter().all(|x| x.is_finite())
+}
+
+/// Adaptive damping λ² = λ²_max (1 − (σ_min/ε)²) below ε, else 0.
+pub(crate) fn adaptive_damping(sigma_min: f64, eps: f64, max_damping: f64) -> f64 {
+    if sigma_min < eps {
+        max_damping * max_damping * (1.0 - (sigma_min / eps).powi(2))
+    } else {
+        0.0
+    }
 }

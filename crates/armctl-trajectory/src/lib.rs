@@ -16,6 +16,7 @@
 
 pub mod circle;
 pub mod compose;
+pub mod convert;
 pub mod curve;
 pub mod error;
 pub mod ik;
@@ -27,10 +28,14 @@ pub mod polyline;
 pub mod profile;
 pub mod sample;
 pub mod sampling;
+pub mod singularity;
 pub mod units;
 
 pub use circle::CircleArc;
 pub use compose::{Hold, Reversed, Sequence, SharedPath, Stationary};
+pub use convert::{
+    cartesian_to_joint, ConversionOptions, ConversionReport, JointPath, LimitPolicy, OrientationMode,
+};
 pub use curve::ParametricCurve;
 pub use error::{IkError, IkErrorKind, TrajectoryError};
 pub use ik::{IkOptions, IkSolver, IkStats, IkTarget};

@@ -43,19 +43,24 @@ pub const KOIVO_GUO_HAND_ROTATION_DEG: f64 = 84.0;
 /// Koivo–Guo trajectory 2 duration (s).
 pub const KOIVO_GUO_CIRCLE_DURATION: f64 = 0.8;
 
-/// The hand orientation both Koivo–Guo paths start from: approach axis (tool
-/// z) pointing straight down, tool x along world +x, i.e. Rx(π). On the
-/// Stanford arm it keeps the wrist (q₅) far from its singularity q₅ = 0
-/// along both paths, because the boom is never vertical.
+/// The hand orientation both Koivo–Guo paths start from: the world axes
+/// (approach axis, tool z, pointing straight up; tool x along world +x).
+/// With a vertical approach axis the wrist bend q₅ is the angle between the
+/// boom and the vertical, whatever joint 1 does, so on the Stanford arm it
+/// stays inside ±90° (49°–85° along the line, 62°–90° on the circle) and
+/// away from the wrist singularity q₅ = 0; pointing down would need
+/// |q₅| > 90°.
 pub fn koivo_guo_hand_start() -> UnitQuaternion<f64> {
-    UnitQuaternion::from_axis_angle(&Vector3::x_axis(), PI)
+    UnitQuaternion::identity()
 }
 
 /// Koivo–Guo trajectory 1: the hand's wrist centre on a straight line from
 /// P1 to P2 in 0.6 s with a triangular speed profile peaking at 0.33 s,
 /// while the hand turns 84° about the world vertical, which is its own
-/// approach axis (it points down, [`koivo_guo_hand_start`]); the rotation
-/// uses the same triangular law, so turn and travel stay in step.
+/// approach axis ([`koivo_guo_hand_start`]), clockwise seen from above
+/// (−84° about +z: the direction joint 1 swings, so the hand turns 84° and
+/// joint 6 only has to take up the 71° difference to joint 1's 155°). The
+/// rotation uses the same triangular law, so turn and travel stay in step.
 /// Peak speed 4.78 m/s (188 in/s) from the geometry; the paper's text says
 /// 98 in/s (see `docs/trajectory.md`).
 pub fn koivo_guo_line() -> Result<Oriented<LinePath>, TrajectoryError> {
@@ -64,7 +69,7 @@ pub fn koivo_guo_line() -> Result<Oriented<LinePath>, TrajectoryError> {
     let turn = OrientationPath::about_axis(
         koivo_guo_hand_start(),
         Vector3::z(),
-        degrees(KOIVO_GUO_HAND_ROTATION_DEG),
+        -degrees(KOIVO_GUO_HAND_ROTATION_DEG),
         law,
     )?;
     Ok(Oriented::new(line, turn))
@@ -77,17 +82,19 @@ pub fn koivo_guo_line_run() -> Result<Hold<Oriented<LinePath>>, TrajectoryError>
 }
 
 /// Koivo–Guo trajectory 2: centre (−30, 8.5, 20) in, diameter 25 in, in the
-/// plane x = −30 in (normal +x); starting at rest at the top
-/// (−30, 8.5, 32.5) in and turning +90° about +x (from +z towards −y, ending
-/// at (−30, −4, 20) in) in 0.8 s with a symmetric triangular law on the
+/// plane x = −30 in; starting at rest at the top (−30, 8.5, 32.5) in and
+/// turning 90° towards +y (right-handed about −x, ending at
+/// (−30, 21, 20) in) in 0.8 s with a symmetric triangular law on the
 /// angle (peak at 0.4 s; the paper gives only "from rest, 90° in 0.8 s", and
 /// the triangle is the law of its trajectory 1). The hand keeps the start
-/// orientation of [`koivo_guo_hand_start`].
+/// orientation of [`koivo_guo_hand_start`]. Turning towards +y keeps joint
+/// 1 of the Stanford arm between 145° and 164°; towards −y it would cross
+/// 180° and leave its ±170° range.
 pub fn koivo_guo_circle() -> Result<Oriented<CircleArc>, TrajectoryError> {
     let law = TimeLaw::triangular(KOIVO_GUO_CIRCLE_DURATION, 0.5 * KOIVO_GUO_CIRCLE_DURATION)?;
     let arc = CircleArc::with_radius(
         inches3(-30.0, 8.5, 20.0),
-        Vector3::x(),
+        -Vector3::x(),
         inches(12.5),
         inches3(-30.0, 8.5, 32.5),
         FRAC_PI_2,
@@ -261,7 +268,7 @@ mod tests {
         assert!(((end * start.inverse()).angle() - degrees(84.0)).abs() < 1e-12);
         let c = koivo_guo_circle().unwrap();
         let e = c.sample(0.8).position;
-        assert!((e - inches3(-30.0, -4.0, 20.0)).norm() < 1e-12);
+        assert!((e - inches3(-30.0, 21.0, 20.0)).norm() < 1e-12);
         assert!((li_han_curve17().unwrap().peak_speed() - 0.1 * PI * 0.34f64.sqrt()).abs() < 1e-9);
         assert!((li_han_curve17_scaled(0.5).unwrap().peak_speed() - 0.5).abs() < 1e-9);
         assert!(li_han_smooth_curve(0.2).is_ok());
@@ -271,4 +278,31 @@ mod tests {
         assert!(li_han_moving_target().is_ok());
         assert_eq!(li_han_curve17_puma(None).unwrap().sample(0.0).position.z, 0.6718);
     }
+}
+
+/// IK seeds that pick the branch the experiments use (joint order, rad / m).
+/// Each lies close to the solution at its path's start; the conversion
+/// tests check the branch stays continuous from there.
+pub mod seeds {
+    /// Stanford arm at the start of [`super::koivo_guo_line`]: front
+    /// shoulder (q₁ ≈ −4°, q₂ ≈ 81°, boom 1.087 m), wrist q₄ = 90°,
+    /// q₅ ≈ −81°.
+    pub const KOIVO_GUO_LINE: [f64; 6] = [-0.07, 1.48, 1.08, std::f64::consts::FRAC_PI_2, 1.4, 0.0];
+    /// Stanford arm at the start of [`super::koivo_guo_circle`] (q₁ ≈ 154°).
+    pub const KOIVO_GUO_CIRCLE: [f64; 6] = [2.8, 1.2, 1.0, 0.0, 1.0, 0.0];
+    /// Li–Han 3-DOF arm, front elbow-up branch at the start (y = −0.35) of
+    /// each of [`super::li_han_lines`].
+    pub const LI_HAN_LINES: [[f64; 3]; 3] = [
+        [-1.05, 1.08, 2.55],
+        [-1.29, 1.13, 2.47],
+        [-std::f64::consts::FRAC_PI_2, 1.15, 2.42],
+    ];
+    /// Li–Han 3-DOF arm near the start of [`super::li_han_smooth_curve`] and
+    /// [`super::li_han_triangle`].
+    pub const LI_HAN: [f64; 3] = [0.0, 0.5, -1.0];
+    /// Li–Han 3-DOF arm near the start of [`super::li_han_moving_target`].
+    pub const LI_HAN_MOVING_TARGET: [f64; 3] = [-0.5, 0.3, -1.0];
+    /// PUMA 560 near the start of curve (17) (left arm, elbow up, wrist
+    /// q₅ = 0.5 rad off its singularity).
+    pub const PUMA_CURVE17: [f64; 6] = [0.0, 0.8, -2.5, 0.0, 0.5, 0.0];
 }
