@@ -147,11 +147,14 @@ pub fn unit(log: &Log, j: usize) -> &'static str {
     }
 }
 
+/// A kind of parameter and its named series.
+pub type ParameterGroup = (String, Vec<(String, Vec<f64>)>);
+
 /// Controller parameter series grouped by kind: names `joint{j}.{kind}`
 /// (`kind` up to a `[`), one panel per kind, one series per parameter.
-pub fn parameter_groups(log: &Log) -> Vec<(String, Vec<(String, Vec<f64>)>)> {
+pub fn parameter_groups(log: &Log) -> Vec<ParameterGroup> {
     let base = log.layout.params();
-    let mut groups: Vec<(String, Vec<(String, Vec<f64>)>)> = Vec::new();
+    let mut groups: Vec<ParameterGroup> = Vec::new();
     for (i, name) in log.parameter_names().iter().enumerate() {
         let (who, kind) = name.split_once('.').unwrap_or(("", name));
         let kind_key = kind.split('[').next().unwrap_or(kind).to_string();
