@@ -1,12 +1,15 @@
 //! The multi-rate runner: a continuous plant stepped at `dt`, a digital
-//! controller sampled at `T = k·dt` with zero-order hold (and an optional
+//! controller sampled every `T ≥ dt` with zero-order hold (and an optional
 //! one-sample computation delay), a reference source, observers, a log.
 //!
 //! Per controller sample `k` (t_k = k T): measure → reference at t_k →
 //! `Controller::step` → saturate to the plant's limits →
-//! `Controller::applied` → log row → integrate `T/dt` plant steps holding
-//! the applied input (with `delay_samples = 1`, the input applied over
-//! [t_k, t_{k+1}) is the one computed at t_{k−1}; zero before the first).
+//! `Controller::applied` → log row → integrate to t_{k+1} holding the
+//! applied input, in whole steps of `dt` plus, when `T` is not a whole
+//! multiple of `dt` (16 ms over 2.5 ms), one shorter final step
+//! ([`StepPlan`]; `RunConfig::allow_fractional_period = false` rejects that
+//! instead). With `delay_samples = 1` the input applied over
+//! [t_k, t_{k+1}) is the one computed at t_{k−1} (zero before the first).
 //! After every plant step the state is checked for divergence.
 //! Nothing on this path allocates (proven by `tests/alloc.rs`).
 
@@ -29,6 +32,10 @@ pub struct RunConfig {
     pub max_speed: f64,
     /// Runaway threshold on |q| (rad or m).
     pub max_position: f64,
+    /// When `T` is not a whole multiple of `dt`: cover each controller
+    /// interval with whole steps of `dt` plus one shorter final step (true,
+    /// the default), or reject the setting (false).
+    pub allow_fractional_period: bool,
 }
 
 impl RunConfig {
@@ -40,7 +47,43 @@ impl RunConfig {
             delay_samples: 0,
             max_speed: 1e3,
             max_position: 1e4,
+            allow_fractional_period: true,
         }
+    }
+}
+
+/// How each controller interval is integrated: `full` steps of `dt`, then
+/// one step of `remainder` s if it is non-zero (when `T/dt` is not whole).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepPlan {
+    /// Whole plant steps of `dt` per interval.
+    pub full: usize,
+    /// Length of the final shorter step (0 = none).
+    pub remainder: f64,
+}
+
+impl StepPlan {
+    /// The plan for period `period` and plant step `dt` (`dt ≤ T`); with
+    /// `allow_fractional` false a non-whole `T/dt` is an error.
+    pub fn new(period: f64, dt: f64, allow_fractional: bool) -> Result<StepPlan, SimError> {
+        match substeps(period, dt) {
+            Ok(k) => Ok(StepPlan {
+                full: k,
+                remainder: 0.0,
+            }),
+            Err(SimError::InvalidSetting { what, .. }) if what == "period" && allow_fractional => {
+                let full = (period / dt).floor() as usize;
+                Ok(StepPlan {
+                    full,
+                    remainder: period - full as f64 * dt,
+                })
+            }
+            Err(e) => Err(e),
+        }
+    }
+    /// Plant steps per interval (including the short one).
+    pub fn steps(&self) -> usize {
+        self.full + usize::from(self.remainder > 0.0)
     }
 }
 
@@ -116,7 +159,7 @@ pub struct Runner<P, C, R> {
     /// The reference source.
     pub reference: R,
     config: RunConfig,
-    substeps: usize,
+    plan: StepPlan,
     samples: usize,
     meas: Measurement,
     refs: Reference,
@@ -170,7 +213,7 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
             }
             _ => {}
         }
-        let substeps = substeps(controller.period(), config.dt)?;
+        let plan = StepPlan::new(controller.period(), config.dt, config.allow_fractional_period)?;
         if !(config.duration.is_finite() && config.duration >= 0.0) {
             return Err(invalid(
                 "duration",
@@ -203,7 +246,7 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
             controller,
             reference,
             config,
-            substeps,
+            plan,
             samples,
         })
     }
@@ -212,9 +255,9 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
     pub fn samples(&self) -> usize {
         self.samples
     }
-    /// Plant steps per controller sample.
-    pub fn substeps(&self) -> usize {
-        self.substeps
+    /// How each controller interval is integrated.
+    pub fn step_plan(&self) -> StepPlan {
+        self.plan
     }
     /// The run settings.
     pub fn config(&self) -> &RunConfig {
@@ -299,9 +342,14 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
             if k + 1 == self.samples {
                 break;
             }
-            for _ in 0..self.substeps {
+            for j in 0..self.plan.steps() {
                 let t_step = self.plant.time();
-                if let Err(message) = self.plant.step(&self.held, dt) {
+                let h = if j < self.plan.full {
+                    dt
+                } else {
+                    self.plan.remainder
+                };
+                if let Err(message) = self.plant.step(&self.held, h) {
                     return Err(SimError::Dynamics {
                         t: t_step,
                         step: step_index,

@@ -82,7 +82,6 @@ fn bad_input_is_rejected_before_the_run() {
             "period_s = 0.001",
             "longer than the controller period",
         ),
-        ("period_s = 0.01", "period_s = 0.011", "not a whole multiple"),
         (
             "position_sigma_revolute_rad = 0.001",
             "position_sigma_revolute_rad = -0.001",
@@ -164,7 +163,11 @@ fn divergence_names_step_and_joint_and_keeps_partial_log() {
     assert_eq!(out.summary.status, "diverged", "{:?}", out.summary.error);
     let e = out.summary.error.unwrap();
     assert!(e.contains("plant step") && e.contains("joint"), "{e}");
-    assert!(out.log.len() > 0 && out.log.len() < 571, "{} rows", out.log.len());
+    assert!(
+        !out.log.is_empty() && out.log.len() < 571,
+        "{} rows",
+        out.log.len()
+    );
 }
 
 #[test]
@@ -178,4 +181,25 @@ fn summary_has_halves_parts_and_settling() {
     assert_eq!(s.first_half.samples + s.second_half.samples, s.all.samples);
     let json = serde_json::to_string(s).unwrap();
     assert!(json.contains("\"first_half\""));
+}
+
+#[test]
+fn period_not_a_multiple_of_dt_is_rejected_or_stepped_short() {
+    let odd = PD.replace("period_s = 0.01", "period_s = 0.016");
+    let e = err_of(&format!("{odd}\n[sim]\nfractional_period = \"reject\"\n"));
+    assert!(e.contains("not a whole multiple"), "{e}");
+    // default: whole 2.5 ms steps plus one 1 ms step per 16 ms interval
+    let mut built = build(&load_str(&odd, "t.toml", Path::new(".")).unwrap()).unwrap();
+    let plan = built.runner.step_plan();
+    assert_eq!(plan.full, 6);
+    assert!((plan.remainder - 0.001).abs() < 1e-12);
+    let out = scenario::run_built(&mut built, &mut armctl_sim::runner::NoObserver);
+    assert!(out.is_ok());
+    let t_last = out.log.row(out.log.len() - 1)[0];
+    use armctl_sim::Plant;
+    assert!(
+        (built.runner.plant.time() - t_last).abs() < 1e-9,
+        "plant time {} vs last sample {t_last}",
+        built.runner.plant.time()
+    );
 }

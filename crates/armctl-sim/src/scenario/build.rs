@@ -1232,7 +1232,13 @@ pub fn build(loaded: &Loaded) -> Result<Built, SimError> {
     let p = &sc.plant;
     let dt = positive("plant.dt_s", p.dt_s.unwrap_or(0.0025))?;
     let period = positive("controller.period_s", sc.controller.period_s)?;
-    crate::runner::substeps(period, dt).map_err(|e| match e {
+    let allow_fractional = one_of(
+        "sim.fractional_period",
+        sc.sim.fractional_period.as_deref(),
+        "short_last_step",
+        &["short_last_step", "reject"],
+    )? == "short_last_step";
+    crate::runner::StepPlan::new(period, dt, allow_fractional).map_err(|e| match e {
         SimError::InvalidSetting { reason, .. } => invalid("controller.period_s", reason),
         other => other,
     })?;
@@ -1462,6 +1468,7 @@ pub fn build(loaded: &Loaded) -> Result<Built, SimError> {
     };
     let mut config = RunConfig::new(dt, duration);
     config.delay_samples = delay;
+    config.allow_fractional_period = allow_fractional;
     if let Some(v) = s.max_speed {
         config.max_speed = positive("sim.max_speed", v)?;
     }

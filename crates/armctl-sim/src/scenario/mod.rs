@@ -6,6 +6,7 @@
 pub mod build;
 pub mod run;
 pub mod schema;
+pub mod sweep;
 
 pub use build::{build, Built, Part};
 pub use run::{run, run_built, run_observed, Outcome, Summary, WindowMetrics};

@@ -449,6 +449,11 @@ pub struct SimSpec {
     /// Runaway threshold on |q| (rad or m). Default 1e4.
     #[serde(default)]
     pub max_position: Option<f64>,
+    /// When `controller.period_s` is not a whole multiple of `plant.dt_s`:
+    /// `short_last_step` (default: whole steps of dt plus one shorter step per
+    /// interval) or `reject` (an error).
+    #[serde(default)]
+    pub fractional_period: Option<String>,
 }
 
 /// `[metrics]`: extra windows in `summary.json` (whole run, halves and per-part windows are always there).

@@ -1,0 +1,260 @@
+//! Sweeps: many scenario runs in parallel (rayon), one summary table.
+//!
+//! A sweep file varies one base scenario (`docs/scenarios.md`, "Sweeps"):
+//!
+//! ```toml
+//! base = "koivo_guo_line_siso.toml"     # relative to this file
+//! [grid]                                # every combination
+//! "plant.payload_lb" = [0, 1, 2, 3, 4]
+//! "controller.period_s" = [0.005, 0.01]
+//! [[cases]]                             # and/or explicit cases
+//! name = "literal"
+//! set = { "controller.stc.preset" = "paper_literal" }
+//! ```
+//!
+//! or lists files: `scenarios = ["a.toml", "b.toml"]`. Any other TOML file
+//! given to a sweep is a single scenario.
+
+use super::{load_with_overrides, run, Summary};
+use crate::error::SimError;
+use rayon::prelude::*;
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// One run of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Job {
+    /// Row label (scenario name plus overrides).
+    pub label: String,
+    /// Scenario file.
+    pub path: PathBuf,
+    /// Dotted-key overrides applied before validation.
+    pub overrides: Vec<(String, toml::Value)>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SweepFile {
+    #[serde(default)]
+    base: Option<String>,
+    #[serde(default)]
+    grid: Option<BTreeMap<String, Vec<toml::Value>>>,
+    #[serde(default)]
+    cases: Option<Vec<Case>>,
+    #[serde(default)]
+    scenarios: Option<Vec<String>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Case {
+    name: String,
+    #[serde(default)]
+    set: BTreeMap<String, toml::Value>,
+}
+
+/// Parses `key=value` (the value in TOML syntax; a bare word is a string).
+pub fn parse_override(s: &str) -> Result<(String, toml::Value), SimError> {
+    let (k, v) = s
+        .split_once('=')
+        .ok_or_else(|| SimError::Scenario(format!("override `{s}` is not `key=value`")))?;
+    let k = k.trim().to_string();
+    let v = v.trim();
+    let value = match toml::from_str::<toml::Table>(&format!("x = {v}")) {
+        Ok(mut t) => t.remove("x").expect("parsed key"),
+        Err(_) => toml::Value::String(v.to_string()),
+    };
+    Ok((k, value))
+}
+
+fn stem(p: &Path) -> String {
+    p.file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default()
+}
+
+fn label(base: &str, ov: &[(String, toml::Value)]) -> String {
+    if ov.is_empty() {
+        return base.to_string();
+    }
+    let parts: Vec<String> = ov.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    format!("{base} [{}]", parts.join(", "))
+}
+
+/// The jobs for the files given to a sweep (scenarios or sweep files).
+pub fn jobs_from_files(files: &[PathBuf]) -> Result<Vec<Job>, SimError> {
+    let mut jobs = Vec::new();
+    for f in files {
+        let origin = f.display().to_string();
+        let text = std::fs::read_to_string(f)
+            .map_err(|e| SimError::Scenario(format!("{origin}: cannot read: {e}")))?;
+        let table: toml::Table = toml::from_str(&text)
+            .map_err(|e| SimError::Scenario(format!("{origin}: {}", e.message().trim())))?;
+        let is_sweep = ["base", "grid", "cases", "scenarios"]
+            .iter()
+            .any(|k| table.contains_key(*k));
+        if !is_sweep {
+            jobs.push(Job {
+                label: stem(f),
+                path: f.clone(),
+                overrides: Vec::new(),
+            });
+            continue;
+        }
+        let spec: SweepFile = toml::from_str(&text).map_err(|e| {
+            let at = e
+                .span()
+                .map(|s| {
+                    let (l, c) = super::line_col(&text, s.start);
+                    format!(":{l}:{c}")
+                })
+                .unwrap_or_default();
+            SimError::Scenario(format!("{origin}{at}: {}", e.message().trim()))
+        })?;
+        let dir = f.parent().map(Path::to_path_buf).unwrap_or_default();
+        for s in spec.scenarios.iter().flatten() {
+            let p = dir.join(s);
+            jobs.push(Job {
+                label: stem(&p),
+                path: p,
+                overrides: Vec::new(),
+            });
+        }
+        if spec.grid.is_some() || spec.cases.is_some() {
+            let base = spec.base.as_ref().ok_or_else(|| {
+                SimError::Scenario(format!("{origin}: `grid` and `cases` need a `base` scenario"))
+            })?;
+            let path = dir.join(base);
+            let name = stem(&path);
+            let mut combos: Vec<Vec<(String, toml::Value)>> = vec![Vec::new()];
+            for (k, values) in spec.grid.iter().flatten() {
+                if values.is_empty() {
+                    return Err(SimError::Scenario(format!(
+                        "{origin}: grid key `{k}` has no values"
+                    )));
+                }
+                combos = combos
+                    .into_iter()
+                    .flat_map(|c| {
+                        values.iter().map(move |v| {
+                            let mut c = c.clone();
+                            c.push((k.clone(), v.clone()));
+                            c
+                        })
+                    })
+                    .collect();
+            }
+            if spec.grid.is_some() {
+                for c in combos {
+                    jobs.push(Job {
+                        label: label(&name, &c),
+                        path: path.clone(),
+                        overrides: c,
+                    });
+                }
+            }
+            for case in spec.cases.iter().flatten() {
+                let ov: Vec<(String, toml::Value)> =
+                    case.set.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
+                jobs.push(Job {
+                    label: format!("{name} {}", case.name),
+                    path: path.clone(),
+                    overrides: ov,
+                });
+            }
+        } else if spec.base.is_some() {
+            let p = dir.join(spec.base.as_ref().expect("checked"));
+            jobs.push(Job {
+                label: stem(&p),
+                path: p,
+                overrides: Vec::new(),
+            });
+        }
+    }
+    Ok(jobs)
+}
+
+/// Result of one job.
+#[derive(Debug, Clone)]
+pub struct SweepRow {
+    /// The job.
+    pub job: Job,
+    /// Its summary, or why it could not be built.
+    pub result: Result<Summary, String>,
+}
+
+/// Runs the jobs in parallel; `progress(done, total)` is called as they finish.
+pub fn run_jobs(jobs: &[Job], progress: &(dyn Fn(usize, usize) + Sync)) -> Vec<SweepRow> {
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let total = jobs.len();
+    jobs.par_iter()
+        .map(|job| {
+            let result = load_with_overrides(&job.path, &job.overrides)
+                .and_then(|l| run(&l))
+                .map(|o| {
+                    let mut s = o.summary;
+                    s.name = job.label.clone();
+                    s
+                })
+                .map_err(|e| e.to_string());
+            let k = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+            progress(k, total);
+            SweepRow {
+                job: job.clone(),
+                result,
+            }
+        })
+        .collect()
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn list(v: &[f64]) -> String {
+    v.iter().map(|x| format!("{x:.6e}")).collect::<Vec<_>>().join(";")
+}
+
+/// The summary table: one CSV row per job.
+pub fn table_csv(rows: &[SweepRow]) -> String {
+    let mut out = String::from(
+        "name,status,error,samples,rms_hand_error_m,max_hand_error_m,final_hand_error_m,rms_error_revolute_rad,\
+         max_error_revolute_rad,saturated_fraction,actuator_work_j,max_error_per_joint,rms_error_first_half_per_joint,\
+         rms_error_second_half_per_joint\n",
+    );
+    for r in rows {
+        match &r.result {
+            Ok(s) => {
+                let a = &s.all;
+                out.push_str(&format!(
+                    "{},{},{},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6},{:.6e},{},{},{}\n",
+                    csv_field(&s.name),
+                    s.status,
+                    csv_field(s.error.as_deref().unwrap_or("")),
+                    s.samples,
+                    a.rms_hand_error_m,
+                    a.max_hand_error_m,
+                    a.final_hand_error_m,
+                    a.rms_error_revolute_rad,
+                    a.max_error_revolute_rad,
+                    a.saturated_fraction,
+                    a.actuator_work_j,
+                    list(&a.max_error_per_joint),
+                    list(&s.first_half.rms_error_per_joint),
+                    list(&s.second_half.rms_error_per_joint),
+                ));
+            }
+            Err(e) => out.push_str(&format!(
+                "{},invalid,{},0,,,,,,,,,,\n",
+                csv_field(&r.job.label),
+                csv_field(e)
+            )),
+        }
+    }
+    out
+}

@@ -1,0 +1,185 @@
+//! The runner's per-step path allocates nothing: a counting global
+//! allocator wraps `Runner::run_into` (measure → reference → controller →
+//! saturate → log row → plant steps) for several plant/controller/reference
+//! combinations built from scenarios. Building the run allocates; running it
+//! must not.
+
+// A global allocator is unsafe by nature; this test binary is the one place we need it.
+#![allow(unsafe_code)]
+
+use armctl_sim::runner::NoObserver;
+use armctl_sim::scenario::{build, load_str};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    // Only the thread under test counts: libtest's own threads allocate too.
+    static COUNTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+fn count() {
+    if COUNTING.with(|c| c.get()) {
+        ALLOCS.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+const CASES: &[(&str, &str)] = &[
+    (
+        "Koivo–Guo SISO STC, Stanford, DC motors, noise, IK joint reference",
+        r#"
+seed = 1
+[robot]
+model = "stanford"
+[plant.drive]
+kind = "dc_motor"
+motors = "stanford"
+[plant.sensors]
+preset = "koivo_guo"
+[controller]
+kind = "koivo_guo_siso"
+period_s = 0.01
+[reference]
+path = "koivo_guo_line"
+hold_as_long_as_move = true
+"#,
+    ),
+    (
+        "block MIMO STC, one-sample delay, RK45",
+        r#"
+[robot]
+model = "stanford"
+[plant]
+integrator = "rk45"
+rtol = 1e-6
+atol = 1e-8
+[plant.drive]
+kind = "dc_motor"
+motors = "stanford"
+[controller]
+kind = "koivo_guo_mimo"
+period_s = 0.01
+delay_samples = 1
+[reference]
+path = "koivo_guo_circle"
+"#,
+    ),
+    (
+        "computed torque, PUMA 560 with rotor inertia (CRBA path), payload",
+        r#"
+[robot]
+model = "puma560"
+[plant]
+payload_kg = 1.0
+[plant.drive]
+motors = "puma560"
+[controller]
+kind = "computed_torque"
+period_s = 0.01
+[controller.pd]
+kp = 400.0
+kv = 40.0
+[reference]
+path = "li_han_curve17"
+provide = "joint"
+[sim]
+duration_s = 0.5
+"#,
+    ),
+    (
+        "Li–Han (18), 3-DOF arm, Cartesian reference (ABA path), semi-implicit Euler",
+        r#"
+[robot]
+model = "li_han_3dof"
+[plant]
+integrator = "semi_implicit_euler"
+dt_s = 0.001
+[controller]
+kind = "li_han"
+period_s = 0.005
+[controller.li_han]
+gain = "nonlinear"
+joint_damping = [20.0, 20.0, 10.0]
+[reference]
+path = "li_han_smooth_curve"
+[sim]
+duration_s = 0.5
+"#,
+    ),
+    (
+        "PD through the inverse motor model on PUMA DC motors, encoder quantisation",
+        r#"
+[robot]
+model = "puma560"
+[plant.drive]
+kind = "dc_motor"
+motors = "puma560"
+[plant.sensors]
+encoder_counts_per_rev = 4096
+[controller]
+kind = "pd_gravity"
+period_s = 0.005
+adapter = "torque_to_voltage"
+[controller.pd]
+kp = [100, 100, 100, 10, 10, 10]
+kv = [10, 10, 10, 1, 1, 1]
+[reference]
+path = "joint_quintic"
+q_target = [0.2, -0.2, 0.2, 0.1, 0.1, 0.1]
+duration_s = 0.3
+"#,
+    ),
+];
+
+#[test]
+fn the_counter_sees_allocations() {
+    COUNTING.with(|c| c.set(true));
+    let before = ALLOCS.load(Ordering::SeqCst);
+    let v: Vec<u64> = std::hint::black_box(vec![1, 2, 3]);
+    let after = ALLOCS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(false));
+    assert_eq!(v.len(), 3);
+    assert!(after > before);
+}
+
+#[test]
+fn runner_step_path_allocates_nothing() {
+    for (label, text) in CASES {
+        let loaded = load_str(text, label, Path::new(".")).unwrap();
+        let mut built = build(&loaded).unwrap_or_else(|e| panic!("{label}: {e}"));
+        let mut log = built.runner.new_log();
+        let before = ALLOCS.load(Ordering::SeqCst);
+        COUNTING.with(|c| c.set(true));
+        let result = built.runner.run_into(&mut log, &mut NoObserver);
+        COUNTING.with(|c| c.set(false));
+        let allocs = ALLOCS.load(Ordering::SeqCst) - before;
+        result.unwrap_or_else(|e| panic!("{label}: {e}"));
+        assert!(log.len() > 10, "{label}: only {} samples", log.len());
+        assert_eq!(
+            allocs,
+            0,
+            "{label}: {allocs} allocations in {} samples",
+            log.len()
+        );
+    }
+}
