@@ -1,6 +1,7 @@
 //! The built-in robots against independent sources: the PUMA 560 against
 //! Corke's Robotics Toolbox (`tests/fixtures/puma560_rtb.jsonl`, every
-//! output), the Stanford arm and the Li–Han arm against hand-computed poses,
+//! output), the Stanford arm against RTB (`stanford_rtb.jsonl`) and
+//! hand-computed poses, the Li–Han arm against hand-computed poses,
 //! masses and the Li–Han singular configuration, and `by_name_or_path`.
 
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -63,12 +64,20 @@ fn total_mass(model: &Model) -> f64 {
 
 #[test]
 fn puma560_matches_robotics_toolbox() {
-    let model = robots::puma560();
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/fixtures/puma560_rtb.jsonl"
-    ))
-    .unwrap();
+    matches_rtb_fixture(&robots::puma560(), "puma560_rtb.jsonl");
+}
+
+#[test]
+fn stanford_matches_robotics_toolbox() {
+    // Exercises the prismatic joint and the corrected Stanford parameters.
+    matches_rtb_fixture(&robots::stanford(), "stanford_rtb.jsonl");
+}
+
+/// Every output of an RTB fixture (`tests/fixtures/*_rtb.jsonl`) to 1e-9 scaled.
+fn matches_rtb_fixture(model: &Model, fixture: &str) {
+    let model = model.clone();
+    let text =
+        std::fs::read_to_string(format!("{}/tests/fixtures/{fixture}", env!("CARGO_MANIFEST_DIR"))).unwrap();
     let mut lines = text.lines();
     let header: Value = serde_json::from_str(lines.next().unwrap()).unwrap();
     let names: Vec<&str> = header["joint_names"]
@@ -124,9 +133,9 @@ fn puma560_matches_robotics_toolbox() {
         count += 1;
     }
     assert_eq!(count, 16, "fixture states");
-    eprintln!("puma560 vs RTB: worst scaled errors {worst:?}");
+    eprintln!("{fixture}: worst scaled errors vs RTB {worst:?}");
     for (key, w) in keys.iter().zip(worst) {
-        assert!(w <= 1e-9, "puma560 {key}: scaled error {w:e} vs RTB");
+        assert!(w <= 1e-9, "{fixture} {key}: scaled error {w:e} vs RTB");
     }
 }
 
