@@ -159,10 +159,11 @@ struct RandomReference {
     t0: f64,
     duration: f64,
     step: bool,
+    gentle: bool,
 }
 
 impl RandomReference {
-    fn new(model: &armctl_dynamics::Model, seed: u64, start: &[f64]) -> Self {
+    fn new(model: &armctl_dynamics::Model, seed: u64, start: &[f64], gentle: bool) -> Self {
         let (lower, upper): (Vec<f64>, Vec<f64>) = model
             .joints()
             .iter()
@@ -181,6 +182,7 @@ impl RandomReference {
             t0: 0.0,
             duration: 0.0,
             step: false,
+            gentle,
         }
     }
 
@@ -191,8 +193,18 @@ impl RandomReference {
                 self.to[j] = self.lower[j] + self.rng.uniform() * (self.upper[j] - self.lower[j]);
             }
             self.t0 = t;
-            self.duration = 0.3 + 2.7 * self.rng.uniform();
-            self.step = self.rng.uniform() < 0.25;
+            if self.gentle {
+                // slow cosine moves over at most half the range of each joint
+                for j in 0..self.to.len() {
+                    let mid = 0.5 * (self.lower[j] + self.upper[j]);
+                    self.to[j] = mid + 0.5 * (self.to[j] - mid);
+                }
+                self.duration = 3.0 + 3.0 * self.rng.uniform();
+                self.step = false;
+            } else {
+                self.duration = 0.3 + 2.7 * self.rng.uniform();
+                self.step = self.rng.uniform() < 0.25;
+            }
         }
         let s = ((t - self.t0) / self.duration).clamp(0.0, 1.0);
         let w = std::f64::consts::PI / self.duration;
@@ -212,7 +224,8 @@ impl RandomReference {
     }
 }
 
-fn run_stanford(controller: &mut dyn Controller, samples: usize, seed: u64) {
+/// Runs `controller` on the Stanford arm; returns the RMS position error per joint over the run.
+fn run_stanford(controller: &mut dyn Controller, samples: usize, seed: u64, gentle: bool) -> Vec<f64> {
     let base = robots::stanford();
     let model = base.with_payload(1.8, Vector3::new(0.0, 0.0, 0.05)).unwrap(); // ≈ 4 lb
     let n = model.nv();
@@ -238,7 +251,7 @@ fn run_stanford(controller: &mut dyn Controller, samples: usize, seed: u64) {
         })
         .collect();
     plant.set_state(0.0, &q0, &vec![0.0; n]).unwrap();
-    let mut refs = RandomReference::new(&model, seed ^ 0x5eed, &q0);
+    let mut refs = RandomReference::new(&model, seed ^ 0x5eed, &q0, gentle);
     let period = controller.period();
     let dt = 0.0025;
     let substeps = (period / dt).round() as usize;
@@ -253,6 +266,7 @@ fn run_stanford(controller: &mut dyn Controller, samples: usize, seed: u64) {
     };
     let mut cmd = vec![0.0; n];
     let mut max_abs = 0.0f64;
+    let mut sq = vec![0.0; n];
     for k in 0..samples {
         let t = k as f64 * period;
         plant.measure(&mut m);
@@ -270,6 +284,12 @@ fn run_stanford(controller: &mut dyn Controller, samples: usize, seed: u64) {
             max_abs = max_abs.max(cmd[j].abs());
         }
         controller.applied(&cmd);
+        if k >= samples / 2 {
+            for j in 0..n {
+                let e = r.joint.as_ref().unwrap().q[j] - plant.q()[j];
+                sq[j] += e * e;
+            }
+        }
         for _ in 0..substeps {
             plant
                 .step(&cmd, dt)
@@ -277,12 +297,115 @@ fn run_stanford(controller: &mut dyn Controller, samples: usize, seed: u64) {
         }
     }
     assert!(max_abs <= 40.0, "|u| ≤ 40 V");
+    let rms: Vec<f64> = sq
+        .iter()
+        .map(|s| (s / (samples - samples / 2) as f64).sqrt())
+        .collect();
+    eprintln!(
+        "{}: RMS position error per joint over the second half of {samples} samples: {rms:.3?}",
+        controller.name()
+    );
+    rms
+}
+
+/// As [`run_stanford`] but a typed step error is counted (command held at 0) instead of failing.
+fn run_stanford_lenient(controller: &mut dyn Controller, samples: usize, seed: u64) -> Vec<f64> {
+    let gentle = false;
+    let mut errors = 0usize;
+    let base = robots::stanford();
+    let model = base.with_payload(1.8, Vector3::new(0.0, 0.0, 0.05)).unwrap(); // ≈ 4 lb
+    let n = model.nv();
+    let drives = stanford_motors(&model)
+        .into_iter()
+        .map(|m| JointDrive::dc_motor(m, 40.0, true))
+        .collect();
+    let sensors = SensorModel::koivo_guo(&model, seed);
+    let mut plant = RigidBodyPlant::new(
+        model.clone(),
+        drives,
+        armctl_control::Actuation::Voltage,
+        Integrator::SemiImplicitEuler,
+        sensors,
+    )
+    .unwrap();
+    let q0: Vec<f64> = model
+        .joints()
+        .iter()
+        .map(|j| {
+            let (lo, hi) = (j.limits.lower.max(-3.0), j.limits.upper.min(3.0));
+            0.5 * (lo + hi)
+        })
+        .collect();
+    plant.set_state(0.0, &q0, &vec![0.0; n]).unwrap();
+    let mut refs = RandomReference::new(&model, seed ^ 0x5eed, &q0, gentle);
+    let period = controller.period();
+    let dt = 0.0025;
+    let substeps = (period / dt).round() as usize;
+    let mut m = Measurement {
+        t: 0.0,
+        q: DVector::zeros(n),
+        qd: DVector::zeros(n),
+    };
+    let mut r = Reference {
+        joint: Some(JointSample::zeros(n)),
+        cartesian: None,
+    };
+    let mut cmd = vec![0.0; n];
+    let mut max_abs = 0.0f64;
+    let mut sq = vec![0.0; n];
+    for k in 0..samples {
+        let t = k as f64 * period;
+        plant.measure(&mut m);
+        m.t = t;
+        refs.fill(t, r.joint.as_mut().unwrap());
+        if controller.step(&m, &r, &mut cmd).is_err() {
+            errors += 1;
+            cmd.iter_mut().for_each(|c| *c = 0.0);
+        }
+        for j in 0..n {
+            assert!(
+                cmd[j].is_finite(),
+                "{}: non-finite command at sample {k}",
+                controller.name()
+            );
+            max_abs = max_abs.max(cmd[j].abs());
+        }
+        controller.applied(&cmd);
+        if k >= samples / 2 {
+            for j in 0..n {
+                let e = r.joint.as_ref().unwrap().q[j] - plant.q()[j];
+                sq[j] += e * e;
+            }
+        }
+        for _ in 0..substeps {
+            if plant.step(&cmd, dt).is_err() {
+                // a diverged plant ends the run; the controller's output was finite throughout
+                eprintln!(
+                    "{}: plant diverged at sample {k} ({errors} step errors)",
+                    controller.name()
+                );
+                return vec![f64::NAN; n];
+            }
+        }
+    }
+    assert!(max_abs <= 40.0, "|u| ≤ 40 V");
+    let rms: Vec<f64> = sq
+        .iter()
+        .map(|s| (s / (samples - samples / 2) as f64).sqrt())
+        .collect();
+    eprintln!("{}: {errors} typed step errors", controller.name());
+    eprintln!(
+        "{}: RMS position error per joint over the second half of {samples} samples: {rms:.3?}",
+        controller.name()
+    );
+    rms
 }
 
 #[test]
 fn guarded_siso_stc_on_the_stanford_arm_stays_finite_for_1e5_samples() {
     let mut c = SisoStc::new(6, SisoStcConfig::guarded(0.015, 6)).unwrap();
-    run_stanford(&mut c, 100_000, 11);
+    let rms = run_stanford(&mut c, 100_000, 11, false);
+    assert!(rms.iter().all(|e| e.is_finite()));
     for j in 0..6 {
         let est = c.estimate(j).unwrap();
         assert!(est.iter().all(|x| x.is_finite()));
@@ -298,8 +421,44 @@ fn guarded_siso_stc_on_the_stanford_arm_stays_finite_for_1e5_samples() {
 #[test]
 fn guarded_block_stc_on_the_stanford_arm_stays_finite() {
     let mut c = BlockStc::new(BlockStcConfig::guarded(0.015)).unwrap();
-    run_stanford(&mut c, 20_000, 12);
+    let rms = run_stanford(&mut c, 20_000, 12, false);
+    assert!(rms.iter().all(|e| e.is_finite()));
     for j in 0..6 {
         assert!(c.estimate(j).unwrap().iter().all(|x| x.is_finite()));
     }
+}
+
+#[test]
+fn guarded_stcs_track_slow_references_on_the_stanford_arm() {
+    let mut c = SisoStc::new(6, SisoStcConfig::guarded(0.015, 6)).unwrap();
+    let rms = run_stanford(&mut c, 8_000, 21, true);
+    let mut b = BlockStc::new(BlockStcConfig::guarded(0.015)).unwrap();
+    let rms_b = run_stanford(&mut b, 8_000, 21, true);
+    // Koivo–Guo σ = 5 mrad sensor noise: the SISO STC tracks to about it.
+    assert!(
+        rms.iter().all(|&e| e < 0.02),
+        "SISO STC RMS tracking error {rms:?}"
+    );
+    assert!(
+        rms_b.iter().all(|&e| e < 0.05),
+        "block STC RMS tracking error {rms_b:?}"
+    );
+}
+
+/// The paper's literal settings (no guards, no floor, unsaturated u in the
+/// regressor) with the documented 0/0 fallback: whatever happens to the
+/// estimates, no step panics or emits a non-finite command.
+#[test]
+fn paper_literal_stc_never_emits_non_finite_commands() {
+    let cfg = SisoStcConfig {
+        on_degenerate: armctl_control::DegeneratePolicy::ZeroCommand,
+        ..SisoStcConfig::paper_literal(0.015, 6)
+    };
+    let mut c = SisoStc::new(6, cfg).unwrap();
+    let rms = run_stanford_lenient(&mut c, 20_000, 31);
+    assert!(
+        c.degenerate_steps() >= 6,
+        "the first sample is 0/0 on every joint"
+    );
+    let _ = rms;
 }
