@@ -57,22 +57,29 @@ pub fn parameters(title: &str, run: &Run) -> Option<Figure> {
     Some(fig)
 }
 
-/// Hand position error against time for several runs (log-y when `log_y`).
+/// Hand position error against time for several runs. On a log axis the
+/// error is floored at 1e-4 × its largest value (the exact zero at t = 0
+/// would otherwise stretch the axis); the label says so.
 pub fn hand_errors(title: &str, runs: &[(String, &Run)], log_y: bool) -> Figure {
-    let mut panel = Panel::new(if log_y {
-        "hand error (m, floored at 1e-7)"
+    let errors: Vec<Vec<f64>> = runs.iter().map(|(_, r)| scenarios::hand_error(&r.log)).collect();
+    let peak = errors.iter().flatten().fold(0.0f64, |m, &v| m.max(v));
+    let floor = (peak * 1e-4).max(1e-12);
+    let label = if log_y {
+        format!(
+            "hand error (m, floored at {})",
+            crate::model::Metric::Number(floor)
+        )
     } else {
-        "hand error (m)"
-    });
-    for (name, run) in runs {
-        let t = scenarios::times(&run.log);
-        let mut e = scenarios::hand_error(&run.log);
+        "hand error (m)".to_string()
+    };
+    let mut panel = Panel::new(label);
+    for ((name, run), mut e) in runs.iter().zip(errors) {
         if log_y {
             for v in &mut e {
-                *v = v.max(1e-7);
+                *v = v.max(floor);
             }
         }
-        panel = panel.series(Series::new(name.clone(), t, e));
+        panel = panel.series(Series::new(name.clone(), scenarios::times(&run.log), e));
     }
     if log_y {
         panel = panel.log_y();

@@ -70,8 +70,15 @@ fn x_range(fig: &Figure) -> (f64, f64) {
     }
 }
 
-/// Y range of a panel with a 5 % margin (multiplicative on a log axis).
+/// Y range of a panel with a 5 % margin below and, when the panel has a
+/// legend, 20 % above so the legend box rarely hides the data
+/// (multiplicative on a log axis).
 fn y_range(panel: &Panel) -> (f64, f64) {
+    let top = if panel.series.iter().any(|s| !s.name.is_empty()) {
+        0.20
+    } else {
+        0.05
+    };
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
     for s in &panel.series {
@@ -82,27 +89,67 @@ fn y_range(panel: &Panel) -> (f64, f64) {
     }
     if panel.log_y {
         if hi > lo {
-            let f = (hi / lo).powf(0.05);
-            (lo / f, hi * f)
+            let span = hi / lo;
+            (lo / span.powf(0.05), hi * span.powf(top))
         } else {
             (lo / 2.0, hi * 2.0)
         }
     } else if hi > lo {
-        let pad = 0.05 * (hi - lo);
-        (lo - pad, hi + pad)
+        let span = hi - lo;
+        (lo - 0.05 * span, hi + top * span)
     } else {
         let pad = if lo != 0.0 { 0.1 * lo.abs() } else { 1.0 };
         (lo - pad, hi + pad)
     }
 }
 
+/// Tick label of a log axis: `1e-3` for powers of ten, else three
+/// significant digits (`2.5e-4`, `0.05`, `300`).
+fn log_tick(v: f64) -> String {
+    if !(v.is_finite() && v > 0.0) {
+        return format!("{v}");
+    }
+    let e = v.log10().round();
+    if (v / 10f64.powf(e) - 1.0).abs() < 1e-6 {
+        return if (-2.0..=3.0).contains(&e) {
+            format!("{}", 10f64.powf(e))
+        } else {
+            format!("1e{e}")
+        };
+    }
+    let s = format!("{v:.2e}");
+    match s.split_once('e') {
+        Some((m, x)) => {
+            let m = m.trim_end_matches('0').trim_end_matches('.');
+            format!("{m}e{x}")
+        }
+        None => s,
+    }
+}
+
+/// Tick label of a linear axis: plain decimals without float noise
+/// (`0.30000000000000004` → `0.3`), exponent form below 1e-3 or from 1e5.
+fn linear_tick(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    if !(1e-3..1e5).contains(&a) {
+        let s = log_tick(a);
+        return if v < 0.0 { format!("-{s}") } else { s };
+    }
+    let s = format!("{v:.6}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
 /// Configures the mesh and draws every series and the legend of one panel.
 /// A macro because the linear and log charts have different coordinate types.
 macro_rules! draw_panel {
-    ($chart:ident, $fig:expr, $panel:expr, $last:expr) => {{
+    ($chart:ident, $fig:expr, $panel:expr, $last:expr, $y_fmt:expr) => {{
         let x_desc = if $last { $fig.x_label.as_str() } else { "" };
         $chart
             .configure_mesh()
+            .y_label_formatter($y_fmt)
             .x_desc(x_desc)
             .y_desc($panel.y_label.as_str())
             .label_style((FAMILY, 14))
@@ -174,11 +221,29 @@ fn draw<DB: DrawingBackend>(fig: &Figure, root: &DrawingArea<DB, Shift>) -> Resu
             let mut chart = builder
                 .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
                 .map_err(render_error)?;
-            draw_panel!(chart, fig, panel, last);
+            draw_panel!(chart, fig, panel, last, &|v: &f64| log_tick(*v));
         } else {
             let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(render_error)?;
-            draw_panel!(chart, fig, panel, last);
+            draw_panel!(chart, fig, panel, last, &|v: &f64| linear_tick(*v));
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{linear_tick, log_tick};
+
+    #[test]
+    fn tick_labels_have_no_float_noise() {
+        assert_eq!(log_tick(1e-5), "1e-5");
+        assert_eq!(log_tick(9.99999999e-5), "1e-4");
+        assert_eq!(log_tick(0.01), "0.01");
+        assert_eq!(log_tick(100.0), "100");
+        assert_eq!(log_tick(2.5e-4), "2.5e-4");
+        assert_eq!(linear_tick(0.30000000000000004), "0.3");
+        assert_eq!(linear_tick(-1.5), "-1.5");
+        assert_eq!(linear_tick(2e-5), "2e-5");
+        assert_eq!(linear_tick(0.0), "0");
+    }
 }

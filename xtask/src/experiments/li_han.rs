@@ -315,7 +315,28 @@ pub fn triangle_3dof(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
     let file = lh3_file("lh3_triangle.toml", m);
     let ov = vec![string("reference.path", "li_han_triangle")];
     // The quick cut would drop segment 3; run the triangle whole (12 s).
-    let run = scenarios::run(ctx, file, &ov)?;
+    let run = match scenarios::run(ctx, file, &ov) {
+        Ok(r) => r,
+        // The IK-based baselines need a joint path before they can start; the
+        // third vertex is on the shoulder singularity. That is a result about
+        // the method (the paper's point against IK), not a broken setup.
+        Err(RunFailure(msg)) if m != Method::Paper && msg.contains("IK conversion") => {
+            let mut out = Outcome {
+                setup: format!(
+                    "`xtask/scenarios/{file}` with `reference.path = \"li_han_triangle\"`: Li–Han 3-DOF arm, {}.",
+                    method_name(m)
+                ),
+                pass: true,
+                ..Outcome::default()
+            };
+            out.fail(format!(
+                "the IK-converted reference does not exist, so the method cannot run this task: {msg}"
+            ));
+            out.note("No metrics: the simulation never starts, because inverse kinematics finds no joint path through the vertex (0, 0, 0.5) m on the base axis (a shoulder singularity). The transpose-Jacobian law needs no IK and runs through it.");
+            return Ok(out);
+        }
+        Err(e) => return Err(e),
+    };
     let mut out = Outcome {
         setup: setup(&run, m, "Li–Han 3-DOF arm, the hard triangle"),
         pass: true,
