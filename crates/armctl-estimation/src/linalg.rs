@@ -20,6 +20,12 @@ pub(crate) fn abs(x: f64) -> f64 {
     }
 }
 
+/// a · b over equal-length slices.
+#[inline]
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).fold(0.0, |s, (x, y)| s + x * y)
+}
+
 /// Index of the first non-finite entry.
 #[inline]
 pub(crate) fn first_non_finite(x: &[f64]) -> Option<usize> {

@@ -12,7 +12,7 @@ use nalgebra::{Const, DefaultAllocator, Dim, OMatrix, OVector};
 use crate::common::check_len;
 use crate::error::EstimationError;
 use crate::guards::{Guards, ParamBound};
-use crate::linalg::{abs, check_mu, check_symmetric, first_non_finite, plan, udu_factor};
+use crate::linalg::{abs, check_mu, check_symmetric, dot, first_non_finite, plan, udu_factor};
 use crate::report::{EstimatorStats, SkipReason, UpdateReport, UpdateStatus};
 
 /// A recursive estimator of m outputs y(k) = Θᵀ φ(k−1) + e(k).
@@ -235,55 +235,56 @@ where
             return Ok(UpdateReport::skipped(SkipReason::NonFiniteTarget { output }, mu));
         }
         let mut emax: f64 = 0.0;
-        for i in 0..m {
-            let mut s = y[i];
-            for j in 0..n {
-                s -= self.theta[(j, i)] * phi[j];
-            }
-            self.prior[i] = s;
-            emax = emax.max(abs(s));
+        for ((pr, col), &yi) in self
+            .prior
+            .as_mut_slice()
+            .iter_mut()
+            .zip(self.theta.as_slice().chunks_exact(n))
+            .zip(y)
+        {
+            *pr = yi - dot(col, phi);
+            emax = emax.max(abs(*pr));
         }
-        let mut r = 0.0;
-        let mut gg = 0.0;
-        let mut trace = 0.0;
-        for i in 0..n {
-            let mut s = 0.0;
-            for j in 0..n {
-                s += self.p[(i, j)] * phi[j];
-            }
-            self.g[i] = s;
+        let pm = self.p.as_slice();
+        let g = self.g.as_mut_slice();
+        let (mut r, mut gg, mut trace) = (0.0, 0.0, 0.0);
+        for (i, (gi, col)) in g.iter_mut().zip(pm.chunks_exact(n)).enumerate() {
+            let s = dot(col, phi);
+            *gi = s;
             r += phi[i] * s;
             gg += s * s;
-            trace += self.p[(i, i)];
+            trace += col[i];
         }
         let Some(pl) = plan(self.guards.forgetting, mu, self.ceiling, r, trace, gg) else {
             return Ok(self.breakdown());
         };
         let mut new_trace = 0.0;
-        for i in 0..n {
-            let gi = self.g[i];
-            let dii = pl.scale * self.p[(i, i)] - pl.coef * gi * gi;
-            if !(dii > 0.0) || !dii.is_finite() || !(pl.kscale * emax * gi).is_finite() {
-                return Ok(self.breakdown());
-            }
+        let mut ok = true;
+        for (i, (&gi, col)) in g.iter().zip(pm.chunks_exact(n)).enumerate() {
+            let dii = pl.scale * col[i] - pl.coef * (gi * gi);
+            ok &= dii > 0.0 && dii.is_finite() && (pl.kscale * emax * gi).is_finite();
             new_trace += dii;
         }
-        if !new_trace.is_finite() {
+        if !ok || !new_trace.is_finite() {
             return Ok(self.breakdown());
         }
         // (11) for every column with the one gain P(k)φ = kscale·g.
-        for i in 0..m {
-            let step = pl.kscale * self.prior[i];
-            for j in 0..n {
-                self.theta[(j, i)] += step * self.g[j];
+        let g = self.g.as_slice();
+        for (col, &ei) in self
+            .theta
+            .as_mut_slice()
+            .chunks_exact_mut(n)
+            .zip(self.prior.as_slice())
+        {
+            let step = pl.kscale * ei;
+            for (t, &gj) in col.iter_mut().zip(g) {
+                *t += step * gj;
             }
         }
-        for i in 0..n {
-            let ci = pl.coef * self.g[i];
-            for j in i..n {
-                let v = pl.scale * self.p[(i, j)] - ci * self.g[j];
-                self.p[(i, j)] = v;
-                self.p[(j, i)] = v;
+        // (12), bit-exactly symmetric (gᵢgⱼ = gⱼgᵢ in IEEE arithmetic).
+        for (col, &gj) in self.p.as_mut_slice().chunks_exact_mut(n).zip(g) {
+            for (pij, &gi) in col.iter_mut().zip(g) {
+                *pij = pl.scale * *pij - pl.coef * (gi * gj);
             }
         }
         let mut projected = false;
@@ -296,12 +297,14 @@ where
             *t = v;
             projected |= moved;
         }
-        for i in 0..m {
-            let mut s = y[i];
-            for j in 0..n {
-                s -= self.theta[(j, i)] * phi[j];
-            }
-            self.post[i] = s;
+        for ((po, col), &yi) in self
+            .post
+            .as_mut_slice()
+            .iter_mut()
+            .zip(self.theta.as_slice().chunks_exact(n))
+            .zip(y)
+        {
+            *po = yi - dot(col, phi);
         }
         self.stats.applied += 1;
         self.stats.ceiling_hits += pl.ceiling_active as u64;

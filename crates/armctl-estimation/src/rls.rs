@@ -13,7 +13,7 @@ use nalgebra::{Const, DefaultAllocator, Dim, OMatrix, OVector};
 use crate::common::{check_len, Core};
 use crate::error::EstimationError;
 use crate::guards::{Guards, ParamBound};
-use crate::linalg::{check_symmetric, first_non_finite, plan, udu_factor};
+use crate::linalg::{check_symmetric, dot, first_non_finite, plan, udu_factor};
 use crate::report::{EstimatorStats, SkipReason, UpdateReport, UpdateStatus};
 use crate::RecursiveEstimator;
 
@@ -203,25 +203,20 @@ where
         }
 
         // A-priori residual: the bracket of (11).
-        let mut yhat = 0.0;
-        for i in 0..n {
-            yhat += self.theta[i] * phi[i];
-        }
-        let e = y - yhat;
+        let theta = self.theta.as_slice();
+        let e = y - dot(theta, phi);
 
-        // g = P(k−1) φ,  r = φᵀ g.
-        let mut r = 0.0;
-        let mut gg = 0.0;
-        let mut trace = 0.0;
-        for i in 0..n {
-            let mut s = 0.0;
-            for j in 0..n {
-                s += self.p[(i, j)] * phi[j];
-            }
-            self.g[i] = s;
+        // g = P(k−1) φ, r = φᵀ g. P is symmetric and column-major, so row i
+        // is the contiguous column i.
+        let pm = self.p.as_slice();
+        let g = self.g.as_mut_slice();
+        let (mut r, mut gg, mut trace) = (0.0, 0.0, 0.0);
+        for (i, (gi, col)) in g.iter_mut().zip(pm.chunks_exact(n)).enumerate() {
+            let s = dot(col, phi);
+            *gi = s;
             r += phi[i] * s;
             gg += s * s;
-            trace += self.p[(i, i)];
+            trace += col[i];
         }
         let Some(pl) = plan(self.core.guards.forgetting, mu, self.core.ceiling, r, trace, gg) else {
             return Ok(self.breakdown());
@@ -231,37 +226,31 @@ where
         // so a refused sample leaves θ̂ and P exactly as they were.
         let step = pl.kscale * e;
         let mut new_trace = 0.0;
-        for i in 0..n {
-            let gi = self.g[i];
-            let dii = pl.scale * self.p[(i, i)] - pl.coef * gi * gi;
-            if !(dii > 0.0) || !dii.is_finite() || !(step * gi).is_finite() {
-                return Ok(self.breakdown());
-            }
+        let mut ok = true;
+        for (i, (&gi, col)) in g.iter().zip(pm.chunks_exact(n)).enumerate() {
+            let dii = pl.scale * col[i] - pl.coef * (gi * gi);
+            ok &= dii > 0.0 && dii.is_finite() && (step * gi).is_finite();
             new_trace += dii;
         }
-        if !new_trace.is_finite() {
+        if !ok || !new_trace.is_finite() {
             return Ok(self.breakdown());
         }
 
-        // Commit: (11) with P(k)φ = kscale · g, then (12) in symmetric
-        // rank-one form.
-        for i in 0..n {
-            self.theta[i] += step * self.g[i];
+        // Commit: (11) with P(k)φ = kscale · g, then (12) in rank-one form.
+        // The product gᵢgⱼ is commutative in IEEE arithmetic, so
+        // s·Pᵢⱼ − c·(gᵢgⱼ) is bit-exactly symmetric without mirroring.
+        let g = self.g.as_slice();
+        for (t, &gi) in self.theta.as_mut_slice().iter_mut().zip(g) {
+            *t += step * gi;
         }
-        for i in 0..n {
-            let ci = pl.coef * self.g[i];
-            for j in i..n {
-                let v = pl.scale * self.p[(i, j)] - ci * self.g[j];
-                self.p[(i, j)] = v;
-                self.p[(j, i)] = v;
+        for (col, &gj) in self.p.as_mut_slice().chunks_exact_mut(n).zip(g) {
+            for (pij, &gi) in col.iter_mut().zip(g) {
+                *pij = pl.scale * *pij - pl.coef * (gi * gj);
             }
         }
 
         let projected = self.core.project(&mut self.theta);
-        let mut post = y;
-        for i in 0..n {
-            post -= self.theta[i] * phi[i];
-        }
+        let post = y - dot(self.theta.as_slice(), phi);
 
         let stats = &mut self.core.stats;
         stats.applied += 1;

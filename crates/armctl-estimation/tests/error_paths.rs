@@ -247,3 +247,42 @@ fn covariance_reset_policies_fire() {
     assert!(r.covariance_reset);
     assert_eq!(est.covariance_trace(), 200.0);
 }
+
+/// A skipped sample leaves θ̂ and P bit-identical, in every form and size.
+fn skip_is_a_no_op<E: RecursiveEstimator>(mut est: E) {
+    for k in 0..20 {
+        let x = k as f64;
+        est.update(&[x.sin(), x.cos(), 1.0], 0.3 * x.sin()).unwrap();
+    }
+    let theta = est.parameters().to_vec();
+    let cov: Vec<f64> = (0..9)
+        .map(|i| est.covariance_entry(i / 3, i % 3).unwrap())
+        .collect();
+    let bad: [(&[f64], f64); 3] = [
+        (&[f64::NAN, 0.0, 1.0], 1.0),
+        (&[0.0, f64::INFINITY, 1.0], 1.0),
+        (&[0.0, 0.0, 1.0], f64::NAN),
+    ];
+    for (phi, y) in bad {
+        let rep = est.update(phi, y).unwrap();
+        assert!(!rep.is_applied());
+        assert_eq!(est.parameters(), &theta[..]);
+        let now: Vec<f64> = (0..9)
+            .map(|i| est.covariance_entry(i / 3, i % 3).unwrap())
+            .collect();
+        assert_eq!(now, cov);
+    }
+    assert_eq!(est.stats().skipped_non_finite, 3);
+    assert_eq!(est.covariance_entry(3, 0), None);
+}
+
+#[test]
+fn skipped_samples_leave_state_bit_identical() {
+    use armctl_estimation::DynUdRls;
+    for g in [Guards::default(), Guards::none(), Guards::directional()] {
+        skip_is_a_no_op(FixedRls::<3>::from_array(0.95, [0.0; 3], 1e4, g).unwrap());
+        skip_is_a_no_op(FixedUdRls::<3>::from_array(0.95, [0.0; 3], 1e4, g).unwrap());
+        skip_is_a_no_op(DynRls::from_slice(0.95, &[0.0; 3], 1e4, g).unwrap());
+        skip_is_a_no_op(DynUdRls::from_slice(0.95, &[0.0; 3], 1e4, g).unwrap());
+    }
+}

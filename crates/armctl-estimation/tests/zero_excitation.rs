@@ -74,6 +74,7 @@ fn check_blow_up<E: RecursiveEstimator>(mut est: E) {
     // ln(1.8e308 / 4e4) / ln(1/0.95) ≈ 13 631 samples.
     let expected = ((f64::MAX / tr0).ln() / (1.0 / MU).ln()).floor() as usize;
     let mut first_breakdown = None;
+    let mut frozen: Option<(f64, Vec<f64>)> = None;
     for k in 1..=20_000usize {
         let rep = est.update(&[0.0; 4], 0.5).unwrap();
         match rep.status {
@@ -88,6 +89,10 @@ fn check_blow_up<E: RecursiveEstimator>(mut est: E) {
             UpdateStatus::Skipped(SkipReason::NumericalBreakdown) => {
                 first_breakdown.get_or_insert(k);
                 assert!(!rep.covariance_reset);
+                // A refused sample leaves the state exactly as it was.
+                let state = (est.covariance_trace(), est.parameters().to_vec());
+                frozen.get_or_insert_with(|| state.clone());
+                assert_eq!(frozen.as_ref(), Some(&state));
             }
             other => panic!("unexpected {other:?}"),
         }
