@@ -196,6 +196,13 @@ impl ModelBuilder {
                 axis: Axis::classify(&j.joint_type.axis()),
                 placement: Se3::from_isometry(&j.placement),
                 place_q: j.placement.rotation,
+                place_identity: j.placement.rotation.quaternion().coords
+                    == nalgebra::Vector4::new(0.0, 0.0, 0.0, 1.0)
+                    || j.placement.rotation.quaternion().coords
+                        == nalgebra::Vector4::new(0.0, 0.0, 0.0, -1.0),
+                mass: bi.m,
+                com: Inertia::from_body(bi).com,
+                i_com: Inertia::from_body(bi).inertia_com,
                 inertia: *bi,
             })
             .collect();
@@ -215,7 +222,26 @@ impl ModelBuilder {
                 j.parent == i - 1
             }
         });
+        let ancestor = |a: usize, b: usize| {
+            let mut k = b;
+            while k != NO_PARENT {
+                if k == a {
+                    return true;
+                }
+                k = jm[k].parent;
+            }
+            false
+        };
+        let mut branch_pairs = Vec::new();
+        for i in 0..n {
+            for j in 0..i {
+                if !ancestor(j, i) {
+                    branch_pairs.push((i, j));
+                }
+            }
+        }
         let mut model = Model {
+            branch_pairs,
             name: self.name,
             gravity: self.gravity,
             joints,

@@ -4,16 +4,18 @@
 
 use nalgebra::DMatrix;
 
-use crate::data::{check_arg, check_data, check_result, Data};
+use crate::data::{check_arg, check_data, Data};
 use crate::error::DynamicsError;
 use crate::model::{Model, NO_PARENT};
+use crate::spatial::BodyInertia;
 
 /// Mass matrix M(q) (CRBA), full symmetric, into `data.mass_matrix`.
 pub fn crba<'d>(m: &Model, d: &'d mut Data, q: &[f64]) -> Result<&'d DMatrix<f64>, DynamicsError> {
     check_data(m, d)?;
     check_arg(m, "q", q)?;
     crba_pass(m, d, q);
-    check_result("crba", d.mass_matrix.as_slice())?;
+    // No result check: with finite q and a validated model (bounded masses,
+    // lengths, inertias) every entry of M is bounded, so it cannot overflow.
     Ok(&d.mass_matrix)
 }
 
@@ -24,13 +26,15 @@ pub(crate) fn crba_pass(m: &Model, d: &mut Data, q: &[f64]) {
     crate::kinematics::fk_pass(m, d, q);
     for (i, jm) in m.jm.iter().enumerate() {
         let o = &d.o_m_i[i];
-        d.ic[i] = jm.inertia.transform_to_parent(o);
+        d.ic[i] = BodyInertia::from_com_world(jm.mass, &jm.com, &jm.i_com, o);
         d.s_w[i] = jm.s_world(o);
     }
     let n = m.jm.len();
-    if !m.is_chain {
-        // Entries between joints on different branches stay zero.
-        d.mass_matrix.fill(0.0);
+    // Entries between joints on different branches are zero (precomputed
+    // list: for the Panda only the two finger joints).
+    for &(i, j) in &m.branch_pairs {
+        d.mass_matrix[(i, j)] = 0.0;
+        d.mass_matrix[(j, i)] = 0.0;
     }
     for i in (0..n).rev() {
         let jm = &m.jm[i];

@@ -35,6 +35,9 @@ pub struct Data {
     /// 3×n position Jacobian of the last `frame_position_jacobian` call.
     pub position_jacobian: nalgebra::Matrix3xX<f64>,
 
+    /// True if `forward_kinematics` ran last (poses live in `body_poses`),
+    /// false if a matrix pass did (poses live in `o_m_i`).
+    pub(crate) poses_in_quaternions: bool,
     /// parentMbody(q) of the last kinematics pass.
     pub(crate) li_m_i: Vec<Se3>,
     /// worldMbody(q) of the last kinematics pass.
@@ -74,6 +77,7 @@ impl Data {
             jacobian: Matrix6xX::zeros(n),
             jdot_qd: Vector6::zeros(),
             position_jacobian: nalgebra::Matrix3xX::zeros(n),
+            poses_in_quaternions: false,
             li_m_i: vec![Se3::IDENTITY; n],
             o_m_i: vec![Se3::IDENTITY; n],
             v: vec![Motion::ZERO; n],

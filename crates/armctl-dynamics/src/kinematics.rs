@@ -11,14 +11,14 @@ use crate::spatial::{Motion, Se3};
 /// Fills `li_m_i` and `o_m_i` for `q` (inputs already checked).
 #[inline]
 pub(crate) fn fk_pass(m: &Model, d: &mut Data, q: &[f64]) {
-    for (i, ((jm, qi), li)) in m.jm.iter().zip(q).zip(d.li_m_i.iter_mut()).enumerate() {
-        *li = jm.local_transform(*qi);
+    for (i, (jm, qi)) in m.jm.iter().zip(q).enumerate() {
         d.o_m_i[i] = if jm.parent == NO_PARENT {
-            *li
+            jm.local_transform(*qi)
         } else {
-            d.o_m_i[jm.parent].compose(li)
+            jm.world_transform(&d.o_m_i[jm.parent], *qi)
         };
     }
+    d.poses_in_quaternions = false;
 }
 
 /// World pose of a frame from the last kinematics pass (internal form).
@@ -27,6 +27,13 @@ pub(crate) fn frame_world(m: &Model, d: &Data, frame: FrameId) -> Se3 {
     let (body, place) = &m.frame_se3[frame];
     if *body == NO_PARENT {
         *place
+    } else if d.poses_in_quaternions {
+        let b = &d.body_poses[*body];
+        Se3 {
+            r: *b.rotation.to_rotation_matrix().matrix(),
+            p: b.translation.vector,
+        }
+        .compose(place)
     } else {
         d.o_m_i[*body].compose(place)
     }
@@ -45,22 +52,19 @@ pub fn forward_kinematics(m: &Model, d: &mut Data, q: &[f64]) -> Result<(), Dyna
     check_data(m, d)?;
     check_arg(m, "q", q)?;
     // Quaternion recursion: the public poses are quaternion isometries, and
-    // composing quaternions is cheaper than converting matrices afterwards.
+    // composing quaternions (8 multiplications for an aligned joint) is
+    // cheaper than composing matrices and converting afterwards. The matrix
+    // poses are left stale and flagged; `frame_pose` reads whichever is current.
     for (i, (jm, qi)) in m.jm.iter().zip(q).enumerate() {
-        let (rl, pl) = jm.local_quaternion(*qi);
         let (rw, pw) = if jm.parent == NO_PARENT {
-            (rl, pl)
+            jm.world_quaternion(&nalgebra::UnitQuaternion::identity(), &Vector3::zeros(), *qi)
         } else {
             let parent = &d.body_poses[jm.parent];
-            let op = &d.o_m_i[jm.parent];
-            (parent.rotation * rl, op.p + op.r * pl)
+            jm.world_quaternion(&parent.rotation, &parent.translation.vector, *qi)
         };
         d.body_poses[i] = Isometry3::from_parts(pw.into(), rw);
-        d.o_m_i[i] = Se3 {
-            r: *rw.to_rotation_matrix().matrix(),
-            p: pw,
-        };
     }
+    d.poses_in_quaternions = true;
     Ok(())
 }
 
@@ -183,6 +187,7 @@ pub fn jacobian_dot_times_qd<'d>(
     check_frame(m, frame)?;
     fk_pass(m, d, q);
     for (i, jm) in m.jm.iter().enumerate() {
+        d.li_m_i[i] = jm.local_transform(q[i]);
         let x = &d.li_m_i[i];
         let (vp, ap) = if jm.parent == NO_PARENT {
             (Motion::ZERO, Motion::ZERO)

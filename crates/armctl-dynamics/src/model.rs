@@ -289,6 +289,69 @@ impl Axis {
     }
 }
 
+/// The joint rotation about an axis by the angle with sine `s`, cosine `c`.
+#[inline(always)]
+pub(crate) fn joint_rotation(axis: Axis, s: f64, c: f64) -> Matrix3<f64> {
+    match axis {
+        Axis::Z => Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
+        Axis::Y => Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c),
+        Axis::X => Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c),
+        Axis::General(a) => rodrigues(&a, s, c),
+    }
+}
+
+/// Rodrigues: R(a, q) = c I + s â + (1 − c) a aᵀ.
+#[inline(always)]
+fn rodrigues(a: &Vector3<f64>, s: f64, c: f64) -> Matrix3<f64> {
+    let k = 1.0 - c;
+    Matrix3::new(
+        c + k * a.x * a.x,
+        k * a.x * a.y - s * a.z,
+        k * a.x * a.z + s * a.y,
+        k * a.y * a.x + s * a.z,
+        c + k * a.y * a.y,
+        k * a.y * a.z - s * a.x,
+        k * a.z * a.x - s * a.y,
+        k * a.z * a.y + s * a.x,
+        c + k * a.z * a.z,
+    )
+}
+
+/// `r · R(axis, q)`: for aligned axes only two columns of `r` mix.
+#[inline(always)]
+pub(crate) fn rotate_by_joint(r: &Matrix3<f64>, axis: Axis, s: f64, c: f64) -> Matrix3<f64> {
+    match axis {
+        Axis::Z => {
+            let c0 = r.column(0) * c + r.column(1) * s;
+            let c1 = r.column(1) * c - r.column(0) * s;
+            Matrix3::from_columns(&[c0, c1, r.column(2).into_owned()])
+        }
+        Axis::Y => {
+            let c0 = r.column(0) * c - r.column(2) * s;
+            let c2 = r.column(0) * s + r.column(2) * c;
+            Matrix3::from_columns(&[c0, r.column(1).into_owned(), c2])
+        }
+        Axis::X => {
+            let c1 = r.column(1) * c + r.column(2) * s;
+            let c2 = r.column(2) * c - r.column(1) * s;
+            Matrix3::from_columns(&[r.column(0).into_owned(), c1, c2])
+        }
+        Axis::General(a) => r * rodrigues(&a, s, c),
+    }
+}
+
+/// `p ⊗ (cos q/2, sin q/2 · axis)`, expanded for the aligned axes.
+#[inline(always)]
+pub(crate) fn quat_times_joint(p: &Quaternion<f64>, axis: Axis, s: f64, c: f64) -> Quaternion<f64> {
+    let (w, x, y, z) = (p.w, p.i, p.j, p.k);
+    match axis {
+        Axis::Z => Quaternion::new(w * c - z * s, x * c + y * s, y * c - x * s, z * c + w * s),
+        Axis::X => Quaternion::new(w * c - x * s, x * c + w * s, y * c + z * s, z * c - y * s),
+        Axis::Y => Quaternion::new(w * c - y * s, x * c - z * s, y * c + w * s, z * c + x * s),
+        Axis::General(a) => p * Quaternion::new(c, a.x * s, a.y * s, a.z * s),
+    }
+}
+
 /// Kernel-side description of one movable joint and the body it carries.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct JointModel {
@@ -299,6 +362,12 @@ pub(crate) struct JointModel {
     pub placement: Se3,
     /// The placement's rotation as a unit quaternion (quaternion forward kinematics).
     pub place_q: UnitQuaternion<f64>,
+    /// True if the placement rotation is exactly the identity.
+    pub place_identity: bool,
+    /// Mass, centre of mass and inertia about it, body frame (world-frame CRBA).
+    pub mass: f64,
+    pub com: Vector3<f64>,
+    pub i_com: Matrix3<f64>,
     /// Body inertia about the body origin, body axes.
     pub inertia: BodyInertia,
 }
@@ -317,63 +386,62 @@ impl JointModel {
             };
         }
         let (s, c) = q.sin_cos();
-        let r = &pl.r;
-        let r = match self.axis {
-            // R · Rz(q): mixes columns 0 and 1 only.
-            Axis::Z => {
-                let c0 = r.column(0) * c + r.column(1) * s;
-                let c1 = r.column(1) * c - r.column(0) * s;
-                Matrix3::from_columns(&[c0, c1, r.column(2).into_owned()])
-            }
-            Axis::Y => {
-                let c0 = r.column(0) * c - r.column(2) * s;
-                let c2 = r.column(0) * s + r.column(2) * c;
-                Matrix3::from_columns(&[c0, r.column(1).into_owned(), c2])
-            }
-            Axis::X => {
-                let c1 = r.column(1) * c + r.column(2) * s;
-                let c2 = r.column(2) * c - r.column(1) * s;
-                Matrix3::from_columns(&[r.column(0).into_owned(), c1, c2])
-            }
-            Axis::General(a) => {
-                // Rodrigues: R(a, q) = c I + s â + (1 − c) a aᵀ
-                let k = 1.0 - c;
-                let rj = Matrix3::new(
-                    c + k * a.x * a.x,
-                    k * a.x * a.y - s * a.z,
-                    k * a.x * a.z + s * a.y,
-                    k * a.y * a.x + s * a.z,
-                    c + k * a.y * a.y,
-                    k * a.y * a.z - s * a.x,
-                    k * a.z * a.x - s * a.y,
-                    k * a.z * a.y + s * a.x,
-                    c + k * a.z * a.z,
-                );
-                r * rj
-            }
+        let r = if self.place_identity {
+            joint_rotation(self.axis, s, c)
+        } else {
+            rotate_by_joint(&pl.r, self.axis, s, c)
         };
         Se3 { r, p: pl.p }
     }
 
-    /// `placement · joint(q)` as (unit quaternion, translation) — the forward
-    /// kinematics path, which must hand out quaternions anyway.
+    /// `worldMchild(q) = worldMparent · placement · joint(q)`, fused so an
+    /// identity placement rotation (most UR-style URDF joints) costs nothing
+    /// and the joint rotation only mixes two columns.
     #[inline(always)]
-    pub(crate) fn local_quaternion(&self, q: f64) -> (UnitQuaternion<f64>, Vector3<f64>) {
-        let pl = &self.placement;
+    pub(crate) fn world_transform(&self, parent: &Se3, q: f64) -> Se3 {
+        let base_r = if self.place_identity {
+            parent.r
+        } else {
+            parent.r * self.placement.r
+        };
+        let p0 = parent.p + parent.r * self.placement.p;
         if self.prismatic {
-            return (self.place_q, pl.p + pl.r * self.axis.scaled(q));
+            return Se3 {
+                r: base_r,
+                p: p0 + self.axis.rotated(&base_r) * q,
+            };
+        }
+        let (s, c) = q.sin_cos();
+        Se3 {
+            r: rotate_by_joint(&base_r, self.axis, s, c),
+            p: p0,
+        }
+    }
+
+    /// `worldMchild(q)` as (unit quaternion, translation) from the parent's —
+    /// the public forward kinematics path, which hands out quaternions.
+    #[inline(always)]
+    pub(crate) fn world_quaternion(
+        &self,
+        parent: &UnitQuaternion<f64>,
+        parent_p: &Vector3<f64>,
+        q: f64,
+    ) -> (UnitQuaternion<f64>, Vector3<f64>) {
+        let base = if self.place_identity {
+            *parent.quaternion()
+        } else {
+            parent.quaternion() * self.place_q.quaternion()
+        };
+        let p0 = parent_p + parent.transform_vector(&self.placement.p);
+        if self.prismatic {
+            let bq = UnitQuaternion::new_unchecked(base);
+            return (bq, p0 + bq.transform_vector(&self.axis.scaled(q)));
         }
         let (s, c) = (0.5 * q).sin_cos();
-        let p = self.place_q.quaternion();
-        let (w, x, y, z) = (p.w, p.i, p.j, p.k);
-        // place ⊗ (cos q/2, sin q/2 · axis), expanded for the aligned axes.
-        let r = match self.axis {
-            Axis::Z => Quaternion::new(w * c - z * s, x * c + y * s, y * c - x * s, z * c + w * s),
-            Axis::X => Quaternion::new(w * c - x * s, x * c + w * s, y * c + z * s, z * c - y * s),
-            Axis::Y => Quaternion::new(w * c - y * s, x * c - z * s, y * c + w * s, z * c + x * s),
-            Axis::General(a) => p * Quaternion::new(c, a.x * s, a.y * s, a.z * s),
-        };
-        (UnitQuaternion::new_unchecked(r), pl.p)
+        (
+            UnitQuaternion::new_unchecked(quat_times_joint(&base, self.axis, s, c)),
+            p0,
+        )
     }
 
     /// `S · x`: the joint's motion subspace times a scalar rate.
@@ -452,6 +520,8 @@ pub struct Model {
     pub(crate) tip: FrameId,
     pub(crate) warnings: Vec<String>,
     pub(crate) base_inertia: Inertia,
+    /// Joint pairs (i > j) on different branches: zero entries of M(q).
+    pub(crate) branch_pairs: Vec<(usize, usize)>,
     /// True if joint i's parent is i − 1 for all i (a serial chain).
     pub(crate) is_chain: bool,
 }
@@ -554,6 +624,11 @@ impl Model {
         let add = BodyInertia::from_com(mass, &c, &Matrix3::zeros());
         m.jm[body].inertia.add_assign(&add);
         m.joints[body].inertia = Inertia::from_body(&m.jm[body].inertia);
+        let merged = m.joints[body].inertia;
+        let jm = &mut m.jm[body];
+        jm.mass = merged.mass;
+        jm.com = merged.com;
+        jm.i_com = merged.inertia_com;
         Ok(m)
     }
     /// A workspace sized for this model.

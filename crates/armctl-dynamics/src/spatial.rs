@@ -241,6 +241,38 @@ impl BodyInertia {
         BodyInertia { m, h: m * c, i }
     }
 
+    /// World-frame inertia about the world origin from the body's mass,
+    /// centre of mass and inertia about it (body frame), given `o = worldMbody`.
+    /// Cheaper than `transform_to_parent`: one symmetric rotation R Ic Rᵀ.
+    #[inline(always)]
+    pub fn from_com_world(m: f64, com: &Vector3<f64>, i_com: &Matrix3<f64>, o: &Se3) -> BodyInertia {
+        let c = o.transform_point(com);
+        let a = o.r * i_com;
+        let r = &o.r;
+        // symmetric product a rᵀ: six distinct entries
+        let e00 = a.row(0).dot(&r.row(0));
+        let e01 = a.row(0).dot(&r.row(1));
+        let e02 = a.row(0).dot(&r.row(2));
+        let e11 = a.row(1).dot(&r.row(1));
+        let e12 = a.row(1).dot(&r.row(2));
+        let e22 = a.row(2).dot(&r.row(2));
+        let mc = m * c;
+        let (xx, yy, zz) = (mc.x * c.x, mc.y * c.y, mc.z * c.z);
+        let (xy, xz, yz) = (mc.x * c.y, mc.x * c.z, mc.y * c.z);
+        let i = Matrix3::new(
+            e00 + yy + zz,
+            e01 - xy,
+            e02 - xz,
+            e01 - xy,
+            e11 + xx + zz,
+            e12 - yz,
+            e02 - xz,
+            e12 - yz,
+            e22 + xx + yy,
+        );
+        BodyInertia { m, h: mc, i }
+    }
+
     /// `I v` (spatial inertia times motion).
     #[inline(always)]
     pub fn mul_motion(&self, v: &Motion) -> Force {

@@ -280,6 +280,16 @@ fn payload_changes_gravity_and_rejects_bad_mass() {
     let g1 = gravity(&heavy, &mut heavy.data(), &q).unwrap().clone();
     assert!((g1[1] - g0[1]).abs() > 1.0);
     assert!((heavy.moving_mass() - m.moving_mass() - 2.0).abs() < 1e-12);
+    // CRBA (world-frame inertias) and RNEA (body inertias) see the same payload.
+    let mut d = heavy.data();
+    let mm = crba(&heavy, &mut d, &q).unwrap().clone();
+    let g = gravity(&heavy, &mut d, &q).unwrap().clone();
+    for k in 0..6 {
+        let mut e = [0.0; 6];
+        e[k] = 1.0;
+        let col = rnea(&heavy, &mut d, &q, &[0.0; 6], &e).unwrap() - &g;
+        assert!((col - mm.column(k)).abs().max() < 1e-12);
+    }
     assert!(m.with_payload(-1.0, Vector3::zeros()).is_err());
     assert!(m.with_payload(f64::NAN, Vector3::zeros()).is_err());
 }
