@@ -1,7 +1,7 @@
 //! `armctl dynamics` run as a process (the built binary): it reproduces the
-//! Pinocchio fixtures (UR5, Panda) and the Robotics Toolbox PUMA 560 fixture
-//! from their own state lines, and every kind of bad input gives one clear
-//! line on stderr and a non-zero exit, never a panic.
+//! Pinocchio fixtures (UR5, Panda) and the Robotics Toolbox PUMA 560 and
+//! Stanford fixtures from their own state lines, and every kind of bad input
+//! gives one clear line on stderr and a non-zero exit, never a panic.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -127,6 +127,11 @@ fn reproduces_the_panda_pinocchio_fixture() {
 fn reproduces_the_puma560_robotics_toolbox_fixture() {
     // Built-in by name, default tip (the link-6 frame).
     reproduces("puma560", None, "puma560_rtb.jsonl");
+}
+
+#[test]
+fn reproduces_the_stanford_robotics_toolbox_fixture() {
+    reproduces("stanford", None, "stanford_rtb.jsonl");
 }
 
 #[test]
