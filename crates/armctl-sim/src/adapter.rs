@@ -1,16 +1,21 @@
 //! Adapters between command kinds. A torque law on a voltage plant goes
 //! through `armctl_control::VoltageAdapter` (the inverse motor model); a
 //! voltage law (the Koivo–Guo STC) on a torque plant goes through
-//! [`VoltageToTorque`]: the forward motor model turns its voltage into the
-//! torque the motor would deliver, so the adaptive law still sees a
-//! voltage-driven joint.
+//! [`VoltageToTorque`]: its voltage is turned into torque by a
+//! transconductance (current-mode) amplifier model, `τ = G K_t u / R`.
+//!
+//! Why not the full motor model with back-EMF? Emulating the back-EMF in
+//! the controller means a damping `G² K_t K_e / R` applied from a velocity
+//! sampled every T: on light joints (the bare PUMA wrist, 4e-5 kg m²) that
+//! sampled damping is far beyond the stability limit `T b / J < 2` and the
+//! loop diverges within a few steps (tested). Physical back-EMF belongs to a
+//! voltage plant (`plant.drive.kind = "dc_motor"`).
 
-use crate::drive::DcMotor;
+use crate::drive::{DcMotor, ReflectedMotor};
 use armctl_control::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
 
-/// Wraps a voltage controller so it drives a torque plant through the
-/// forward DC-motor model `τ = G K_t (V − K_e G q̇)/R − friction` (rotor
-/// inertia is the plant's business; friction per the motor parameters).
+/// Wraps a voltage controller so it drives a torque plant: `τ = G K_t u / R`
+/// per joint (a current-mode amplifier; module docs say why no back-EMF).
 #[derive(Debug, Clone)]
 pub struct VoltageToTorque<C> {
     inner: C,
@@ -40,7 +45,7 @@ impl<C: Controller> VoltageToTorque<C> {
         for (j, m) in motors.iter().enumerate() {
             m.validate(j)?;
         }
-        let name = format!("{}+motor-model", inner.name());
+        let name = format!("{}+amplifier", inner.name());
         Ok(VoltageToTorque {
             inner,
             motors,
@@ -84,20 +89,15 @@ impl<C: Controller> Controller for VoltageToTorque<C> {
     ) -> Result<(), ControlError> {
         self.inner.step(measurement, reference, &mut self.voltage)?;
         for j in 0..command.len() {
-            let qd = measurement.qd[j];
-            command[j] = self.motors[j].joint_torque(self.voltage[j], qd, 0.0);
-            self.last_qd[j] = qd;
+            command[j] = self.motors[j].torque_per_volt() * self.voltage[j];
+            self.last_qd[j] = measurement.qd[j];
         }
         Ok(())
     }
     fn applied(&mut self, applied: &[f64]) {
         // back to the voltage that would have produced the applied torque
-        let terms = armctl_control::InverseMotorTerms {
-            rotor_inertia: false,
-            friction: true,
-        };
         for j in 0..applied.len().min(self.voltage.len()) {
-            self.voltage[j] = self.motors[j].voltage_for_torque(applied[j], self.last_qd[j], 0.0, terms);
+            self.voltage[j] = applied[j] / self.motors[j].torque_per_volt();
         }
         self.inner.applied(&self.voltage);
     }

@@ -1309,16 +1309,51 @@ pub fn build(loaded: &Loaded) -> Result<Built, SimError> {
             )
         }
         "voltage_to_torque" => {
-            let ms = motor_list.clone().ok_or_else(|| {
-                invalid(
-                    "controller.adapter",
-                    "`voltage_to_torque` needs `plant.drive.motors` (the motor model to emulate)",
-                )
-            })?;
+            let ms = match (&c.adapter_motors, &c.adapter_torque_per_volt) {
+                (Some(_), Some(_)) => {
+                    return Err(invalid(
+                        "controller.adapter_torque_per_volt",
+                        "give `adapter_motors` or `adapter_torque_per_volt`, not both",
+                    ))
+                }
+                (Some(name), None) => {
+                    presets::by_name(name, n).map_err(|m| invalid("controller.adapter_motors", m))?
+                }
+                (None, Some(k)) => per_joint("controller.adapter_torque_per_volt", k, n)?
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &k)| {
+                        positive(&format!("controller.adapter_torque_per_volt[{i}]"), k)?;
+                        // a unit motor with that transconductance: G K_t / R = k
+                        Ok(DcMotor {
+                            torque_constant: k,
+                            back_emf: 0.0,
+                            resistance: 1.0,
+                            gear_ratio: 1.0,
+                            rotor_inertia: 0.0,
+                            viscous: 0.0,
+                            coulomb: (0.0, 0.0),
+                        })
+                    })
+                    .collect::<Result<Vec<_>, SimError>>()?,
+                (None, None) => motor_list.clone().ok_or_else(|| {
+                    invalid(
+                        "controller.adapter",
+                        "`voltage_to_torque` needs an amplifier model (`controller.adapter_motors`, \
+                         `controller.adapter_torque_per_volt` or `plant.drive.motors`)",
+                    )
+                })?,
+            };
             Box::new(VoltageToTorque::new(inner, ms).map_err(ctl_err("controller.adapter"))?)
         }
         _ => inner,
     };
+    if (c.adapter_motors.is_some() || c.adapter_torque_per_volt.is_some()) && adapter != "voltage_to_torque" {
+        return Err(invalid(
+            "controller.adapter_motors",
+            "only for `adapter = \"voltage_to_torque\"`",
+        ));
+    }
     let delay = c.delay_samples.unwrap_or(0);
     if delay > 1 {
         return Err(invalid(

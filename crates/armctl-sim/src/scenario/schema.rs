@@ -216,9 +216,15 @@ pub struct ControllerSpec {
     #[serde(default)]
     pub delay_samples: Option<u32>,
     /// `none` (default), `torque_to_voltage` (a torque law through the inverse motor model)
-    /// or `voltage_to_torque` (a voltage law driving a torque plant through the motor model).
+    /// or `voltage_to_torque` (a voltage law driving a torque plant through a current-mode amplifier model, τ = G K_t u / R).
     #[serde(default)]
     pub adapter: Option<String>,
+    /// Motor preset the `voltage_to_torque` adapter emulates (default: `plant.drive.motors`).
+    #[serde(default)]
+    pub adapter_motors: Option<String>,
+    /// Or the `voltage_to_torque` amplifier gain directly, per joint (N m/V or N/V).
+    #[serde(default)]
+    pub adapter_torque_per_volt: Option<PerJoint>,
     /// The model a model-based controller uses: `nominal` (default: no payload, no mass scale)
     /// or `true` (the plant's own).
     #[serde(default)]
