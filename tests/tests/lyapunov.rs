@@ -1,7 +1,9 @@
 //! Li–Han (14)–(16): the Lyapunov function V = ½ q̇ᵀ M q̇ + P(‖ΔX‖) never
 //! increases along the closed loop (exact gravity compensation, no friction,
 //! constant target), dV/dt = −q̇ᵀ K_d q̇, convergence where J has full rank,
-//! and the spurious equilibrium at a singularity.
+//! and the spurious equilibrium at a singularity. Random cases also cover
+//! the full-pose variant (orientation error log(R R_dᵀ), V gains the term
+//! ½ β_o ‖φ‖²).
 //!
 //! Integration: the tests integrate the *continuous-time* closed loop
 //! (the setting of the proof) with classical RK4 over `armctl_dynamics::aba`,
@@ -18,10 +20,11 @@
 
 use armctl_control::{
     Controller, GravityCompensation, LiHanConfig, LiHanController, LiHanGain, Measurement, Reference,
+    TaskSpace,
 };
 use armctl_dynamics::{self as dynamics, robots, Model, ReferenceFrame};
 use armctl_trajectory::CartesianSample;
-use nalgebra::{DVector, Vector3};
+use nalgebra::{DVector, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 
@@ -38,13 +41,29 @@ struct ClosedLoop {
 
 impl ClosedLoop {
     fn new(model: Model, gain: LiHanGain, kd: Vec<f64>, target: Vector3<f64>) -> Self {
+        Self::with_orientation(model, gain, kd, target, None)
+    }
+
+    /// Full-pose variant when `orientation` = Some((target orientation, β_o)).
+    fn with_orientation(
+        model: Model,
+        gain: LiHanGain,
+        kd: Vec<f64>,
+        target: Vector3<f64>,
+        orientation: Option<(UnitQuaternion<f64>, f64)>,
+    ) -> Self {
         let n = model.nv();
-        let cfg = LiHanConfig {
+        let mut cfg = LiHanConfig {
             gravity: GravityCompensation::KinematicModel,
             ..LiHanConfig::position(1e-3, gain, kd)
         };
+        let mut target = CartesianSample::at_rest(target);
+        if let Some((rot, beta_o)) = orientation {
+            cfg.space = TaskSpace::Pose;
+            cfg.orientation_gain = LiHanGain::Constant(beta_o);
+            target.orientation = Some(rot);
+        }
         let controller = LiHanController::new(model.clone(), cfg).expect("valid controller");
-        let target = CartesianSample::at_rest(target);
         ClosedLoop {
             data: model.data(),
             model,
@@ -115,6 +134,12 @@ fn tip(model: &Model, q: &[f64]) -> Vector3<f64> {
         .vector
 }
 
+fn tip_rotation(model: &Model, q: &[f64]) -> UnitQuaternion<f64> {
+    let mut d = model.data();
+    dynamics::forward_kinematics(model, &mut d, q).unwrap();
+    dynamics::frame_pose(model, &d, model.tip()).unwrap().rotation
+}
+
 fn mass_diagonal(model: &Model, q: &[f64]) -> Vec<f64> {
     let mut d = model.data();
     let m = dynamics::crba(model, &mut d, q).unwrap();
@@ -140,6 +165,9 @@ struct Case {
     nonlinear: bool,
     beta: f64,
     damping_ratio: Vec<f64>,
+    /// Full pose: (random rotation of the target orientation away from the
+    /// one at q_target, as a rotation vector of norm ≤ 0.8 rad; β_o).
+    pose: Option<(Vector3<f64>, f64)>,
 }
 
 fn model_of(case: &Case) -> Model {
@@ -163,12 +191,20 @@ fn case_strategy() -> impl Strategy<Value = Case> {
             any::<bool>(),
             50.0f64..600.0,
             prop::collection::vec(5.0f64..40.0, n),
+            prop::option::of(((-0.45f64..0.45, -0.45f64..0.45, -0.45f64..0.45), 0.5f64..20.0)),
         )
             .prop_map(
-                move |(robot, l, q0, qd0, q_target, off, nonlinear, beta, damping_ratio)| Case {
+                move |(robot, l, q0, qd0, q_target, off, nonlinear, beta, damping_ratio, pose)| Case {
                     robot,
                     l,
-                    q0,
+                    // Full pose: start near the target so the orientation
+                    // error stays below π (log map's cut, where the force
+                    // flips and V is only continuous, not differentiable).
+                    q0: if pose.is_some() {
+                        q0.iter().zip(&q_target).map(|(a, b)| b + 0.25 * a).collect()
+                    } else {
+                        q0
+                    },
                     qd0,
                     q_target,
                     // the planar arm moves in z = 0: keep its target there
@@ -176,6 +212,7 @@ fn case_strategy() -> impl Strategy<Value = Case> {
                     nonlinear,
                     beta,
                     damping_ratio,
+                    pose: pose.map(|(r, b)| (Vector3::new(r.0, r.1, r.2), b)),
                 },
             )
     })
@@ -183,7 +220,7 @@ fn case_strategy() -> impl Strategy<Value = Case> {
 
 fn config() -> Config {
     Config {
-        cases: 24,
+        cases: 32,
         rng_seed: RngSeed::Fixed(0x11_4a_17),
         failure_persistence: None,
         ..Config::default()
@@ -205,7 +242,10 @@ proptest! {
         let kd: Vec<f64> = (0..n).map(|j| case.damping_ratio[j] * mdiag[j]).collect();
         let gain = if case.nonlinear { LiHanGain::PAPER_NONLINEAR } else { LiHanGain::Constant(case.beta) };
         let target = tip(&model, &case.q_target) + case.target_offset;
-        let mut cl = ClosedLoop::new(model, gain, kd.clone(), target);
+        let orientation = case
+            .pose
+            .map(|(rv, beta_o)| (UnitQuaternion::from_scaled_axis(rv) * tip_rotation(&model, &case.q_target), beta_o));
+        let mut cl = ClosedLoop::with_orientation(model, gain, kd.clone(), target, orientation);
 
         let h = 5e-4;
         let steps = 800;
@@ -234,14 +274,14 @@ proptest! {
             vs.push(v_full);
             dissipation.push(-(0..n).map(|j| kd[j] * qd[j] * qd[j]).sum::<f64>());
         }
-        // dV/dt by central differences vs −q̇ᵀ K_d q̇ (O(h²) difference error).
+        // dV/dt by fourth-order central differences (error O(h⁴)) vs −q̇ᵀ K_d q̇.
         let scale = dissipation.iter().fold(0.0f64, |a, d| a.max(d.abs())) + 1e-9;
         let mut worst = 0.0f64;
-        for k in 1..steps {
-            let fd = (vs[k + 1] - vs[k - 1]) / (2.0 * h);
+        for k in 2..steps - 1 {
+            let fd = (-vs[k + 2] + 8.0 * vs[k + 1] - 8.0 * vs[k - 1] + vs[k - 2]) / (12.0 * h);
             worst = worst.max((fd - dissipation[k]).abs() / scale);
         }
-        prop_assert!(worst < 1e-2, "dV/dt vs -qd'Kd qd: worst relative mismatch {worst:e}");
+        prop_assert!(worst < 1e-3, "dV/dt vs -qd'Kd qd: worst relative mismatch {worst:e}");
         prop_assert!(vs[steps] <= vs[0] + 1e-9 * (1.0 + vs[0]));
     }
 }
