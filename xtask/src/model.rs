@@ -59,6 +59,8 @@ impl fmt::Display for Metric {
         fn num(x: f64) -> String {
             if x == 0.0 {
                 "0".into()
+            } else if x.fract() == 0.0 && x.abs() < 1e6 {
+                format!("{x:.0}")
             } else if x.abs() >= 1e4 || x.abs() < 1e-3 {
                 format!("{x:.3e}")
             } else {
@@ -129,9 +131,12 @@ impl Outcome {
             None => reason,
         });
     }
-    /// Adds a note.
+    /// Adds a note (once: a repeated note is dropped).
     pub fn note(&mut self, s: impl Into<String>) {
-        self.notes.push(s.into());
+        let s = s.into();
+        if !self.notes.contains(&s) {
+            self.notes.push(s);
+        }
     }
 }
 

@@ -81,8 +81,25 @@ pub fn tracking_metrics(out: &mut Outcome, run: &Run, prefix: &str) {
         s.all.final_error_per_joint.clone(),
     );
     out.number(&format!("{prefix}max_hand_error_m"), s.all.max_hand_error_m);
-    out.number(&format!("{prefix}saturated_fraction"), s.all.saturated_fraction);
+    out.number(&format!("{prefix}saturated_fraction"), saturated_fraction(run));
 }
+
+/// Fraction of samples at which some joint's applied voltage is at the
+/// ±40 V limit. (The STC clamps its own command to the same limit, so the
+/// simulator's "command ≠ applied" count would read 0.)
+pub fn saturated_fraction(run: &Run) -> f64 {
+    let l = run.log.layout;
+    let n = run.log.len().max(1) as f64;
+    let at_limit = run
+        .log
+        .rows()
+        .filter(|r| (0..l.n).any(|j| r[l.ua() + j].abs() >= VOLTAGE_LIMIT_V * (1.0 - 1e-9)))
+        .count();
+    at_limit as f64 / n
+}
+
+/// The D/A limit of every Koivo–Guo scenario (V).
+pub const VOLTAGE_LIMIT_V: f64 = 40.0;
 
 fn warnings_and_status(out: &mut Outcome, run: &Run) {
     for w in &run.summary.warnings {

@@ -526,6 +526,9 @@ fn puma(ctx: &Ctx, m: Method, fast: bool) -> Result<Outcome, RunFailure> {
         ));
     }
     hand_figures(&mut out, &run, &format!("{} — PUMA {what}", method_name(m)), true);
+    if m == Method::Paper {
+        damping_sensitivity(ctx, &mut out, fast)?;
+    }
     let id = format!(
         "li_han_puma_curve17{}{}",
         if fast { "_fast" } else { "" },
@@ -533,6 +536,56 @@ fn puma(ctx: &Ctx, m: Method, fast: bool) -> Result<Outcome, RunFailure> {
     );
     scenarios::write_log(ctx, &mut out, &id, &run.log)?;
     Ok(out)
+}
+
+/// Supplementary (not judged): the same run with the joint damping K_d of
+/// the rule scaled down, since the paper gives no K_d and the law's lag on a
+/// moving target grows with K_d q̇ / β.
+fn damping_sensitivity(ctx: &Ctx, out: &mut Outcome, fast: bool) -> Result<(), RunFailure> {
+    let base = crate::gains::scenario_gains()
+        .map_err(RunFailure)?
+        .into_iter()
+        .find(|(f, k, _)| *f == "puma_curve17.toml" && *k == "controller.li_han.joint_damping")
+        .map(|(_, _, v)| v)
+        .ok_or_else(|| RunFailure("no damping rule for puma_curve17.toml".into()))?;
+    let scales = [1.0, 0.3, 0.1, 0.03];
+    let mut errors = Vec::new();
+    for k in scales {
+        let kd: Vec<f64> = base.iter().map(|d| d * k).collect();
+        let mut ov = vec![
+            string("reference.path", "li_han_curve17"),
+            floats("controller.li_han.joint_damping", &kd),
+        ];
+        if fast {
+            ov.push(float("reference.peak_speed_m_s", 0.5));
+        }
+        let run = scenarios::run(ctx, "puma_curve17.toml", &quick(ctx, ov))?;
+        let e = run
+            .log
+            .metrics_window(PUMA_SETTLING_S, f64::INFINITY)
+            .max_hand_error_m;
+        errors.push(if run.ok() { e } else { f64::NAN });
+        if let Some(err) = run.error() {
+            out.note(format!("Damping × {k}: the run stopped: {err}"));
+        }
+    }
+    out.list("damping_scales", scales.to_vec());
+    // A diverged run has no meaningful error; report it as −1 (and say so).
+    if errors.iter().any(|e| e.is_nan()) {
+        out.note("`max_hand_error_m_per_damping_scale` = −1 marks a scale whose run diverged.");
+    }
+    out.list(
+        "max_hand_error_m_per_damping_scale",
+        errors
+            .iter()
+            .map(|e| if e.is_nan() { -1.0 } else { *e })
+            .collect(),
+    );
+    out.note(format!(
+        "Supplementary, not judged: with K_d of the rule scaled by {scales:?} the max hand error after settling is {:?} m. The lag of law (14) on a moving target is about K_d q̇ / (β |J|), so the paper's < 1 mm needs a much lighter damping than ζ = 0.7; it gives no K_d.",
+        errors.iter().map(|e| crate::model::Metric::Number(*e).to_string()).collect::<Vec<_>>()
+    ));
+    Ok(())
 }
 
 /// `li_han_puma_curve17` and its baselines.
