@@ -10,21 +10,25 @@
 use armctl_sim::runner::NoObserver;
 use armctl_sim::scenario::{build, load_str};
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::path::Path;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
 
 thread_local! {
-    // Only the thread under test counts: libtest's own threads allocate too.
-    static COUNTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    // Per thread: libtest's own threads and the other tests allocate too.
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
 }
 
 fn count() {
     if COUNTING.with(|c| c.get()) {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        ALLOCS.with(|a| a.set(a.get() + 1));
     }
+}
+
+fn allocations() -> usize {
+    ALLOCS.with(|a| a.get())
 }
 
 unsafe impl GlobalAlloc for Counting {
@@ -154,9 +158,9 @@ duration_s = 0.3
 #[test]
 fn the_counter_sees_allocations() {
     COUNTING.with(|c| c.set(true));
-    let before = ALLOCS.load(Ordering::SeqCst);
+    let before = allocations();
     let v: Vec<u64> = std::hint::black_box(vec![1, 2, 3]);
-    let after = ALLOCS.load(Ordering::SeqCst);
+    let after = allocations();
     COUNTING.with(|c| c.set(false));
     assert_eq!(v.len(), 3);
     assert!(after > before);
@@ -168,11 +172,11 @@ fn runner_step_path_allocates_nothing() {
         let loaded = load_str(text, label, Path::new(".")).unwrap();
         let mut built = build(&loaded).unwrap_or_else(|e| panic!("{label}: {e}"));
         let mut log = built.runner.new_log();
-        let before = ALLOCS.load(Ordering::SeqCst);
+        let before = allocations();
         COUNTING.with(|c| c.set(true));
         let result = built.runner.run_into(&mut log, &mut NoObserver);
         COUNTING.with(|c| c.set(false));
-        let allocs = ALLOCS.load(Ordering::SeqCst) - before;
+        let allocs = allocations() - before;
         result.unwrap_or_else(|e| panic!("{label}: {e}"));
         assert!(log.len() > 10, "{label}: only {} samples", log.len());
         assert_eq!(
