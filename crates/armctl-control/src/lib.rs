@@ -14,6 +14,29 @@
 //! Every constructor validates its gains and dimensions (typed
 //! [`ControlError`]); every `step` allocates nothing and either writes a
 //! finite command or returns an error.
+//!
+//! ```
+//! use armctl_control::{Controller, LiHanConfig, LiHanController, LiHanGain, Measurement, Reference};
+//! use armctl_dynamics::robots;
+//! use armctl_trajectory::CartesianSample;
+//! use nalgebra::Vector3;
+//!
+//! // Li–Han (14) with the nonlinear gain (18) on the Li–Han 3-DOF arm.
+//! let model = robots::li_han_3dof();
+//! let cfg = LiHanConfig::position(1e-3, LiHanGain::PAPER_NONLINEAR, vec![6.0, 6.0, 2.0]);
+//! let mut c = LiHanController::new(model, cfg)?;
+//! let target = CartesianSample::at_rest(Vector3::new(0.4, 0.2, 0.2));
+//! let r = Reference { joint: None, cartesian: Some(target) };
+//! let m = Measurement::zeros(3);
+//! let mut tau = [0.0; 3];
+//! c.step(&m, &r, &mut tau)?;
+//! assert!(tau.iter().all(|t| t.is_finite()));
+//! // The Lyapunov function (15) at rest is the spring potential alone.
+//! let v = c.lyapunov(m.q.as_slice(), m.qd.as_slice(), &target)?;
+//! assert_eq!(v.kinetic, 0.0);
+//! assert!(v.potential > 0.0);
+//! # Ok::<(), armctl_control::ControlError>(())
+//! ```
 
 // Numeric kernels index several arrays in lock-step; iterator chains would obscure them.
 #![allow(clippy::needless_range_loop)]

@@ -513,7 +513,7 @@ pub enum BlockWeight {
 pub struct BlockStcConfig {
     /// Sample period T (s).
     pub period: f64,
-    /// Joint groups (a partition of 0..n); the paper: [[0,1,2],[3,4,5]].
+    /// Joint groups (a partition of 0..n); the paper: `[[0, 1, 2], [3, 4, 5]]`.
     pub groups: Vec<Vec<usize>>,
     /// Forgetting factor μ.
     pub forgetting: f64,
