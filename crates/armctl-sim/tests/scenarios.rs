@@ -21,15 +21,31 @@ fn example_files() -> Vec<PathBuf> {
 }
 
 #[test]
-fn every_shipped_example_builds() {
+fn every_shipped_example_builds_and_runs_briefly() {
     let files = example_files();
-    assert!(!files.is_empty());
+    assert!(files.len() >= 10);
+    let short = vec![("sim.duration_s".to_string(), toml::Value::Float(0.1))];
     for f in files {
-        let loaded = scenario::load(&f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
-        if loaded.scenario.robot.model.ends_with(".toml") {
+        let text = std::fs::read_to_string(&f).unwrap();
+        if text.lines().any(|l| l.starts_with("base =")) {
+            // a sweep file: its jobs must all load and build
+            let jobs = scenario::sweep::jobs_from_files(std::slice::from_ref(&f)).unwrap();
+            assert!(!jobs.is_empty(), "{}", f.display());
+            for j in jobs {
+                let l =
+                    load_with_overrides(&j.path, &j.overrides).unwrap_or_else(|e| panic!("{}: {e}", j.label));
+                build(&l).unwrap_or_else(|e| panic!("{}: {e}", j.label));
+            }
             continue;
         }
-        build(&loaded).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        let loaded = load_with_overrides(&f, &short).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        let out = scenario::run(&loaded).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        let literal = f.to_string_lossy().contains("literal");
+        // the paper-literal STC stops at its 0/0 by design (controller_failed); all else runs
+        assert!(out.is_ok() || literal, "{}: {:?}", f.display(), out.summary.error);
+        if literal {
+            assert_eq!(out.summary.status, "controller_failed", "{}", f.display());
+        }
     }
 }
 
