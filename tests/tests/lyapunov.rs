@@ -388,3 +388,65 @@ fn spurious_equilibrium_at_the_stretched_singularity() {
         "perturbed start should escape to the target, tip error {e} m"
     );
 }
+
+/// A constant Cartesian target for the sim runner.
+struct Fixed(CartesianSample);
+impl armctl_trajectory::CartesianTrajectory for Fixed {
+    fn duration(&self) -> f64 {
+        0.0
+    }
+    fn sample(&self, _t: f64) -> CartesianSample {
+        self.0
+    }
+}
+
+/// The same regulation through the `armctl-sim` runner (torque plant, RK4
+/// at dt = 0.2 ms, controller sampled at T = 1 ms with zero-order hold): V
+/// decreases to zero up to the hold's O(T) energy error, and the tip
+/// converges.
+#[test]
+fn li_han_regulation_through_the_sim_runner() {
+    use armctl_sim::{Plant, RigidBodyPlant, RunConfig, Runner, TrajectoryReference};
+    let model = robots::li_han_3dof();
+    let q_target = [0.3, 0.5, -0.6];
+    let target = CartesianSample::at_rest(tip(&model, &q_target));
+    let kd = vec![4.0, 4.0, 1.5];
+    let cfg = LiHanConfig::position(1e-3, LiHanGain::PAPER_NONLINEAR, kd.clone());
+    let controller = LiHanController::new(model.clone(), cfg.clone()).unwrap();
+    let mut plant = RigidBodyPlant::torque_driven(model.clone()).unwrap();
+    plant.set_state(0.0, &[0.6, 0.2, -0.3], &[0.0; 3]).unwrap();
+    let reference = TrajectoryReference::cartesian(Fixed(target));
+    let mut runner = Runner::new(plant, controller, reference, RunConfig::new(2e-4, 12.0)).unwrap();
+    let log = runner.run().expect("run");
+    let mut judge = LiHanController::new(model.clone(), cfg).unwrap();
+    let (q0, qd0) = (log.layout.q(), log.layout.qd());
+    let vs: Vec<f64> = log
+        .rows()
+        .map(|row| {
+            judge
+                .lyapunov(&row[q0..q0 + 3], &row[qd0..qd0 + 3], &target)
+                .unwrap()
+                .total()
+        })
+        .collect();
+    let worst_rise = vs
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::NEG_INFINITY, f64::max);
+    eprintln!(
+        "runner: V(0) = {:.4e} J, V(end) = {:.3e} J, worst per-sample rise {worst_rise:.3e} J",
+        vs[0],
+        vs[vs.len() - 1]
+    );
+    assert!(
+        worst_rise <= 1e-4 * vs[0],
+        "V rose by {worst_rise:e} J in one 1 ms sample"
+    );
+    assert!(vs[vs.len() - 1] < 1e-6 * vs[0], "V(end) = {:e}", vs[vs.len() - 1]);
+    let last = log.row(log.len() - 1);
+    let e = (0..3)
+        .map(|i| (last[log.layout.tip() + i] - target.position[i]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(e < 1e-4, "final tip error {e:e} m");
+}
