@@ -128,7 +128,10 @@ impl SisoStcConfig {
 
     /// Koivo–Guo Example 1 exactly: θ̂(0) = [1, 0, 0, 0], P(0) = 10⁴ I,
     /// μ = 0.95, ε = b̂⁰(k−1)², c = 0.5, |u| ≤ 40 V, no guards, no floor,
-    /// the computed (unsaturated) u in the regressor; 0/0 is an error.
+    /// the computed (unsaturated) u in the regressor; 0/0 is an error. The
+    /// velocity reference keeps the papers.md *use* reading; set
+    /// `velocity_reference` to [`VelocityReference::Literal`] for the
+    /// printed one.
     pub fn paper_literal(period: f64, n: usize) -> Self {
         SisoStcConfig {
             period,
@@ -269,6 +272,9 @@ pub fn koivo_guo_law(b0: f64, epsilon: f64, innovation: f64) -> Option<f64> {
 
 /// Decentralised Koivo–Guo STC: one RLS estimator and one law (24) per
 /// joint, output = joint velocity, input = motor voltage.
+///
+/// After a step returns an error the joints before the failing one have
+/// already advanced; call [`Controller::reset`] before reusing it.
 #[derive(Debug, Clone)]
 pub struct SisoStc {
     cfg: SisoStcConfig,
