@@ -124,6 +124,35 @@ fn bench_block<E: MultiOutputEstimator>(c: &mut Criterion, name: &str, mut est: 
 }
 
 fn block(c: &mut Criterion) {
+    // Peer: six textbook p = 6 updates (Koivo–Guo (11)–(12) with nalgebra
+    // operators) on the selected regressor entries.
+    {
+        let (mut phi, y) = data(19, 6);
+        for k in 0..RING {
+            phi[19 * k + 18] = 1.0;
+        }
+        let sel: Vec<[usize; 6]> = (0..6)
+            .map(|i| armctl_estimation::koivo_guo_block_selection(i).unwrap())
+            .collect();
+        let mut theta = [SVector::<f64, 6>::zeros(); 6];
+        let mut p = [SMatrix::<f64, 6, 6>::identity() * 1e4; 6];
+        let mu = 0.95;
+        let mut k = 0;
+        c.bench_function("block_19x6/textbook_nalgebra_peer", |b| {
+            b.iter(|| {
+                k = (k + 1) % RING;
+                let row = black_box(&phi[19 * k..19 * k + 19]);
+                for i in 0..6 {
+                    let f = SVector::<f64, 6>::from_fn(|j, _| row[sel[i][j]]);
+                    let e = y[6 * k + i] - theta[i].dot(&f);
+                    let g = p[i] * f;
+                    p[i] = (p[i] - g * g.transpose() / (mu + f.dot(&g))) / mu;
+                    theta[i] += p[i] * f * e;
+                }
+                black_box(&theta);
+            })
+        });
+    }
     let g = Guards::default();
     bench_block(
         c,
