@@ -59,6 +59,7 @@ pub struct StructuredRls<E: RecursiveEstimator> {
     prior: Vec<f64>,
     post: Vec<f64>,
     reports: Vec<UpdateReport>,
+    updated: bool,
 }
 
 impl<E: RecursiveEstimator> StructuredRls<E> {
@@ -92,6 +93,7 @@ impl<E: RecursiveEstimator> StructuredRls<E> {
             prior: vec![0.0; m],
             post: vec![0.0; m],
             reports: vec![UpdateReport::skipped(SkipReason::NumericalBreakdown, 1.0); m],
+            updated: false,
         };
         for i in 0..m {
             me.scatter(i);
@@ -146,9 +148,14 @@ impl<E: RecursiveEstimator> StructuredRls<E> {
         self.selections.iter().map(Vec::len).sum()
     }
 
-    /// Per-output reports of the last update.
+    /// Per-output reports of the last update (one per output; empty before
+    /// the first update).
     pub fn last_reports(&self) -> &[UpdateReport] {
-        &self.reports
+        if self.updated {
+            &self.reports
+        } else {
+            &[]
+        }
     }
 
     fn scatter(&mut self, i: usize) {
@@ -245,6 +252,7 @@ impl<E: RecursiveEstimator> MultiOutputEstimator for StructuredRls<E> {
                 overall = Some(rep);
             }
         }
+        self.updated = true;
         agg.prior_residual = prior;
         agg.posterior_residual = post;
         if let Some(first_skip) = overall {

@@ -119,6 +119,7 @@ fn structured_skips_only_affected_outputs() {
     let mut est =
         StructuredRls::koivo_guo_block(|_, th| FixedRls::<6>::from_array(0.95, th, 1e4, Guards::default()))
             .unwrap();
+    assert!(est.last_reports().is_empty());
     let mut phi = [0.1; 19];
     phi[18] = 1.0;
     // v(k−2) of joint 5 (group 2) is NaN: outputs 3..6 skip, 0..3 update.

@@ -139,6 +139,36 @@ proptest! {
 }
 
 proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// The covariance forms keep P bit-exactly symmetric and positive
+    /// definite on random data, for every guard set (no symmetrisation
+    /// step is needed).
+    #[test]
+    fn covariance_form_p_is_exactly_symmetric(seed in any::<u64>(), mu in 0.5f64..1.0, mode in 0usize..3) {
+        let g = [Guards::none(), Guards::default(), Guards::directional()][mode];
+        let mut rng = Rng::new(seed);
+        let mut est = DynRls::from_slice(mu, &[0.0; 5], 1e3, g).unwrap();
+        let theta0 = nalgebra::DMatrix::<f64>::zeros(5, 2);
+        let mut multi = DynMultiRls::new(mu, theta0, 1e3, g).unwrap();
+        let mut phi = [0.0; 5];
+        for k in 0..300 {
+            for (i, v) in phi.iter_mut().enumerate() {
+                // Rank-deficient stretches exercise the unexcited directions.
+                *v = if k % 50 > 30 && i > 1 { 0.0 } else { rng.uniform() * 10f64.powi(i as i32 - 2) };
+            }
+            let y = rng.uniform();
+            est.update(&phi, y).unwrap();
+            multi.update(&phi, &[y, -y]).unwrap();
+        }
+        let p = est.covariance();
+        prop_assert!(common::is_spd(5, |i, j| p[(i, j)]));
+        let q = multi.covariance();
+        prop_assert!(common::is_spd(5, |i, j| q[(i, j)]));
+    }
+}
+
+proptest! {
     #![proptest_config(ProptestConfig::with_cases(8))]
 
     /// The 19-regressor, 6-output block model (28): structured RLS equals
