@@ -88,11 +88,15 @@ fn y_range(panel: &Panel) -> (f64, f64) {
         }
     }
     if panel.log_y {
+        // Whole decades, so there are always labelled ticks (a range inside
+        // one decade would show one label or none); legend headroom on top.
+        let span = if hi > lo { hi / lo } else { 1.0 };
+        let lo = 10f64.powf((lo / span.powf(0.05)).log10().floor());
+        let hi = 10f64.powf((hi * span.powf(top)).log10().ceil());
         if hi > lo {
-            let span = hi / lo;
-            (lo / span.powf(0.05), hi * span.powf(top))
+            (lo, hi)
         } else {
-            (lo / 2.0, hi * 2.0)
+            (lo / 10.0, hi * 10.0)
         }
     } else if hi > lo {
         let span = hi - lo;
