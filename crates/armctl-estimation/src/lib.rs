@@ -9,7 +9,20 @@
 //!   resetting; [`ParamBound`] — per-parameter projection (keep b̂⁰ above a
 //!   floor with its known sign). [`Guards::default`] never blows up;
 //!   [`Guards::none`] is the paper-literal update.
+//! * [`UdRls`] — the same update in Bierman's UD-factorised form
+//!   ([`FixedUdRls<N>`], [`DynUdRls`]), numerically robust.
 //! * [`RecursiveEstimator`] — the one trait a controller is generic over.
+//! * [`MultiRls`] — m outputs sharing one regressor and one P (θ is p × m);
+//!   [`StructuredRls`] — per-output regressor subsets with exact structural
+//!   zeros, e.g. the block-MIMO model of Koivo–Guo (25)–(28)
+//!   ([`StructuredRls::koivo_guo_block`]); both behind
+//!   [`MultiOutputEstimator`].
+//! * [`BatchLeastSquares`] — offline least squares on faer (QR or normal
+//!   equations, with a conditioning check) to validate RLS and get θ̂(0).
+//!
+//! Without the default `std` feature only the fixed-size estimators remain,
+//! and they need no float library (`no_std`, no `libm`). Design decisions:
+//! `docs/estimation.md` in the repository.
 //!
 //! Bad data never panics and never produces NaN: a non-finite regressor or
 //! target skips the update and says so in the [`UpdateReport`]; bad
