@@ -7,6 +7,8 @@
 //!     motors (the `armctl-sim` plant, Koivo–Guo sensor noise), the guarded
 //!     SISO and block STCs never produce a non-finite command over 10⁵
 //!     samples of random references, and every step succeeds.
+//! (c) The DC-motor contract (controller inverse model vs plant forward
+//!     model) the voltage-driven controllers rely on.
 #![allow(clippy::needless_range_loop)]
 
 use armctl_control::{
@@ -461,4 +463,69 @@ fn paper_literal_stc_never_emits_non_finite_commands() {
         "the first sample is 0/0 on every joint"
     );
     let _ = rms;
+}
+
+/// The DC-motor contract the voltage-driven controllers rely on: the
+/// controller-side inverse model (`MotorParameters::voltage_for_torque`)
+/// and the plant-side forward model (`armctl-sim` drives) agree. At joint
+/// speeds where the plant's smoothed Coulomb sign has saturated
+/// (|q̇| ≥ 1 rad/s ≫ ε = 0.05 rad/s), the torque the plant delivers for the
+/// voltage the inverse model asks for is the requested torque, for either
+/// sign of the gear ratio (rotor inertia: in the plant's mass matrix, so
+/// q̈ = 0 here).
+#[test]
+fn motor_inverse_model_matches_the_plants_forward_model() {
+    use armctl_control::InverseMotorTerms;
+    let model = robots::puma560();
+    let n = model.nv();
+    let mut rng = Rng::seed_from_u64(99);
+    for trial in 0..50 {
+        let motors: Vec<DcMotor> = (0..n)
+            .map(|_| DcMotor {
+                torque_constant: 0.05 + 0.3 * rng.uniform(),
+                back_emf: 0.05 + 0.3 * rng.uniform(),
+                resistance: 0.5 + 3.0 * rng.uniform(),
+                gear_ratio: (10.0 + 100.0 * rng.uniform()) * if rng.uniform() < 0.3 { -1.0 } else { 1.0 },
+                rotor_inertia: 1e-4 * rng.uniform(),
+                viscous: 2e-3 * rng.uniform(),
+                coulomb: (0.3 * rng.uniform(), -0.3 * rng.uniform()),
+            })
+            .collect();
+        let drives = motors
+            .iter()
+            .map(|m| JointDrive::dc_motor(*m, f64::INFINITY, true))
+            .collect();
+        let mut plant = RigidBodyPlant::new(
+            model.clone(),
+            drives,
+            armctl_control::Actuation::Voltage,
+            Integrator::Rk4,
+            SensorModel::perfect(n),
+        )
+        .unwrap();
+        let q: Vec<f64> = (0..n).map(|_| rng.uniform() - 0.5).collect();
+        let qd: Vec<f64> = (0..n)
+            .map(|_| (1.0 + 2.0 * rng.uniform()) * if rng.uniform() < 0.5 { -1.0 } else { 1.0 })
+            .collect();
+        plant.set_state(0.0, &q, &qd).unwrap();
+        let tau: Vec<f64> = (0..n).map(|_| 40.0 * (rng.uniform() - 0.5)).collect();
+        let volts: Vec<f64> = (0..n)
+            .map(|j| motors[j].voltage_for_torque(tau[j], qd[j], 0.0, InverseMotorTerms::default()))
+            .collect();
+        let mut delivered = vec![0.0; n];
+        plant.joint_torques(&volts, &mut delivered);
+        for j in 0..n {
+            assert!(
+                (delivered[j] - tau[j]).abs() < 1e-9 * (1.0 + tau[j].abs()),
+                "trial {trial}, joint {j} (G = {}): plant delivers {} N m for {} V, controller asked {} N m",
+                motors[j].gear_ratio,
+                delivered[j],
+                volts[j],
+                tau[j]
+            );
+            // and the controller's own forward model says the same
+            let own = motors[j].joint_torque(volts[j], qd[j], 0.0);
+            assert!((own - tau[j]).abs() < 1e-9 * (1.0 + tau[j].abs()));
+        }
+    }
 }
