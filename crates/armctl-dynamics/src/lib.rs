@@ -35,6 +35,7 @@ mod kinematics;
 mod model;
 mod rnea;
 mod spatial;
+mod trig;
 mod urdf;
 
 pub use aba::aba;

@@ -385,7 +385,7 @@ impl JointModel {
                 p: pl.p + pl.r * self.axis.scaled(q),
             };
         }
-        let (s, c) = q.sin_cos();
+        let (s, c) = crate::trig::sin_cos(q);
         let r = if self.place_identity {
             joint_rotation(self.axis, s, c)
         } else {
@@ -411,7 +411,7 @@ impl JointModel {
                 p: p0 + self.axis.rotated(&base_r) * q,
             };
         }
-        let (s, c) = q.sin_cos();
+        let (s, c) = crate::trig::sin_cos(q);
         Se3 {
             r: rotate_by_joint(&base_r, self.axis, s, c),
             p: p0,
@@ -437,7 +437,7 @@ impl JointModel {
             let bq = UnitQuaternion::new_unchecked(base);
             return (bq, p0 + bq.transform_vector(&self.axis.scaled(q)));
         }
-        let (s, c) = (0.5 * q).sin_cos();
+        let (s, c) = crate::trig::sin_cos(0.5 * q);
         (
             UnitQuaternion::new_unchecked(quat_times_joint(&base, self.axis, s, c)),
             p0,
