@@ -48,3 +48,8 @@ pub use profile::{Progress, TimeLaw};
 pub use puma::{Elbow, PumaBranch, PumaIk, Shoulder, Wrist};
 pub use sample::{CartesianSample, CartesianTrajectory, JointSample, JointTrajectory};
 pub use sampling::{CartesianSamples, JointTable, SampleClock};
+
+/// The README's example, compiled and run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -47,7 +47,7 @@ pub const KOIVO_GUO_CIRCLE_DURATION: f64 = 0.8;
 /// (approach axis, tool z, pointing straight up; tool x along world +x).
 /// With a vertical approach axis the wrist bend q₅ is the angle between the
 /// boom and the vertical, whatever joint 1 does, so on the Stanford arm it
-/// stays inside ±90° (49°–85° along the line, 62°–90° on the circle) and
+/// stays inside ±90° (|q₅| 48°–81° along the line, 62°–84° on the circle) and
 /// away from the wrist singularity q₅ = 0; pointing down would need
 /// |q₅| > 90°.
 pub fn koivo_guo_hand_start() -> UnitQuaternion<f64> {
@@ -61,7 +61,7 @@ pub fn koivo_guo_hand_start() -> UnitQuaternion<f64> {
 /// (−84° about +z: the direction joint 1 swings, so the hand turns 84° and
 /// joint 6 only has to take up the 71° difference to joint 1's 155°). The
 /// rotation uses the same triangular law, so turn and travel stay in step.
-/// Peak speed 4.78 m/s (188 in/s) from the geometry; the paper's text says
+/// Peak speed 4.77 m/s (188 in/s) from the geometry; the paper's text says
 /// 98 in/s (see `docs/trajectory.md`).
 pub fn koivo_guo_line() -> Result<Oriented<LinePath>, TrajectoryError> {
     let law = TimeLaw::triangular(KOIVO_GUO_LINE_DURATION, KOIVO_GUO_LINE_PEAK_TIME)?;
@@ -88,8 +88,8 @@ pub fn koivo_guo_line_run() -> Result<Hold<Oriented<LinePath>>, TrajectoryError>
 /// angle (peak at 0.4 s; the paper gives only "from rest, 90° in 0.8 s", and
 /// the triangle is the law of its trajectory 1). The hand keeps the start
 /// orientation of [`koivo_guo_hand_start`]. Turning towards +y keeps joint
-/// 1 of the Stanford arm between 145° and 164°; towards −y it would cross
-/// 180° and leave its ±170° range.
+/// 1 of the Stanford arm between 137° and 154°; towards −y it would swing
+/// past 170° and leave its ±170° range.
 pub fn koivo_guo_circle() -> Result<Oriented<CircleArc>, TrajectoryError> {
     let law = TimeLaw::triangular(KOIVO_GUO_CIRCLE_DURATION, 0.5 * KOIVO_GUO_CIRCLE_DURATION)?;
     let arc = CircleArc::with_radius(
