@@ -82,7 +82,13 @@ impl Run {
 /// diverges is returned (its summary carries the error).
 pub fn run(ctx: &Ctx, file: &str, overrides: &[Override]) -> Result<Run, RunFailure> {
     let p = path(ctx, file)?;
-    let loaded = scenario::load_with_overrides(&p, overrides).map_err(|e| RunFailure(e.to_string()))?;
+    // Without overrides the plain loader reports errors as `file:line:column`.
+    let loaded = if overrides.is_empty() {
+        scenario::load(&p)
+    } else {
+        scenario::load_with_overrides(&p, overrides)
+    }
+    .map_err(|e| RunFailure(e.to_string()))?;
     let out = scenario::run(&loaded).map_err(|e| RunFailure(format!("{}: {e}", p.display())))?;
     Ok(Run {
         file: file.to_string(),
