@@ -1,17 +1,13 @@
-//! Inverse kinematics for scenario references: a hand path converted into a
-//! joint reference, sample by sample, by damped-least-squares Newton
-//! iterations started from the previous solution (so the branch is the one
-//! continuous from the seed). Position only for arms with fewer than six
-//! joints or paths without orientation; full pose otherwise. Joint
-//! velocities and accelerations come from the path's own derivatives,
-//! `q̇ = J⁺ ẋ`, `q̈ = J⁺ (ẍ − J̇ q̇)`, and the knots are joined by quintic
-//! Hermite segments, so the joint reference is smooth between samples.
+//! Inverse kinematics for scenarios: hand paths become joint references
+//! through `armctl_trajectory::convert::cartesian_to_joint` (the project's
+//! IK), and a start configuration on a hand path comes from a small
+//! Levenberg–Marquardt position solve with multi-start ([`position_ik`]).
 //!
 //! Runs once, before the simulation (it allocates).
 
 use crate::reference::SharedJoint;
 use armctl_dynamics::{self as dynamics, Data, Model, ReferenceFrame};
-use armctl_trajectory::{joint::QuinticSpline, CartesianSample, CartesianTrajectory, JointSample};
+use armctl_trajectory::CartesianTrajectory;
 use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
 use std::sync::Arc;
 
@@ -167,19 +163,19 @@ fn wrap_revolute(model: &Model, q: &mut [f64]) {
     }
 }
 
-fn uses_orientation(model: &Model, s: &CartesianSample) -> bool {
-    model.nv() >= 6 && s.orientation.is_some()
-}
-
-/// Converts a hand path into a joint reference sampled every `period` s (plus
-/// its end), starting the IK at `seed`. Also returns warnings (joint limits
-/// the reference leaves).
+/// Converts a hand path into a joint reference sampled every `period` s,
+/// starting the IK at `seed`, with `armctl_trajectory::convert::cartesian_to_joint`
+/// (warm-started DLS per sample, q̇ = J⁺ẋ, q̈ = J⁺(ẍ − J̇q̇), quintic Hermite
+/// between samples): full pose for arms with ≥ 6 joints when the path has
+/// an orientation, position only otherwise. Joint-limit excursions and IK
+/// misses of its report come back as warnings (nothing is clamped).
 pub fn joint_reference_with_warnings(
     model: &Model,
     hand: Arc<dyn CartesianTrajectory + Send + Sync>,
     period: f64,
     seed: &[f64],
 ) -> Result<(SharedJoint, Vec<String>), String> {
+    use armctl_trajectory::convert::{cartesian_to_joint, ConversionOptions, OrientationMode};
     let n = model.nv();
     if seed.len() != n {
         return Err(format!(
@@ -187,71 +183,28 @@ pub fn joint_reference_with_warnings(
             seed.len()
         ));
     }
-    let d = hand.duration();
-    let steps = (d / period - 1e-9).ceil().max(0.0) as usize;
-    let mut times: Vec<f64> = (0..=steps).map(|k| (k as f64 * period).min(d)).collect();
-    times.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
-    if times.len() < 2 {
-        times = vec![0.0, period];
+    let mut options = ConversionOptions::new(period);
+    if n < 6 {
+        options.orientation = OrientationMode::PositionOnly;
     }
-    let mut data = model.data();
-    let mut q = seed.to_vec();
-    let mut knots = Vec::with_capacity(times.len());
-    let mut lo_hi: Vec<(f64, f64)> = vec![(f64::INFINITY, f64::NEG_INFINITY); n];
-    for &t in &times {
-        let s = hand.sample(t);
-        let with_rot = uses_orientation(model, &s);
-        let rows = if with_rot { 6 } else { 3 };
-        q = solve(
-            model,
-            &mut data,
-            &s.position,
-            s.orientation.as_ref().filter(|_| with_rot),
-            &q,
-        )
-        .map_err(|m| format!("at t = {t:.4} s: {m}"))?;
-        if knots.is_empty() {
-            wrap_revolute(model, &mut q);
-        }
-        let j = jacobian(model, &mut data, &q, rows)?;
-        let mut xd = DVector::zeros(rows);
-        let mut xdd = DVector::zeros(rows);
-        for i in 0..3 {
-            xd[i] = s.velocity[i];
-            xdd[i] = s.acceleration[i];
-            if with_rot {
-                xd[3 + i] = s.angular_velocity[i];
-                xdd[3 + i] = s.angular_acceleration[i];
-            }
-        }
-        let qd = dls(&j, &xd, LAMBDA * 1e-2)?;
-        let jdqd = dynamics::jacobian_dot_times_qd(model, &mut data, &q, qd.as_slice(), model.tip())
-            .map_err(|e| e.to_string())?;
-        for i in 0..rows {
-            xdd[i] -= jdqd[i];
-        }
-        let qdd = dls(&j, &xdd, LAMBDA * 1e-2)?;
-        for i in 0..n {
-            lo_hi[i].0 = lo_hi[i].0.min(q[i]);
-            lo_hi[i].1 = lo_hi[i].1.max(q[i]);
-        }
-        knots.push(JointSample {
-            q: DVector::from_vec(q.clone()),
-            qd,
-            qdd,
-        });
-    }
+    let path =
+        cartesian_to_joint(model, model.tip(), hand.as_ref(), seed, &options).map_err(|e| e.to_string())?;
     let mut warnings = Vec::new();
-    for (i, jt) in model.joints().iter().enumerate() {
-        let (lo, hi) = lo_hi[i];
-        if lo < jt.limits.lower - 1e-9 || hi > jt.limits.upper + 1e-9 {
-            warnings.push(format!(
-                "joint {i} `{}`: the IK reference spans [{lo:.4}, {hi:.4}], outside its limits [{:.4}, {:.4}] \
-                 (the plant does not enforce joint limits)",
-                jt.name, jt.limits.lower, jt.limits.upper
-            ));
-        }
+    for v in &path.report.limit_violations {
+        warnings.push(format!(
+            "joint {} `{}`: the IK reference leaves its limits [{:.4}, {:.4}] from t = {:.3} s ({} samples, worst {:.4} at t = {:.3} s); \
+             the plant does not enforce joint limits",
+            v.joint, v.name, v.lower, v.upper, v.first_time, v.samples, v.worst_value, v.worst_time
+        ));
     }
-    let spline = QuinticSpline::hermite(&times, &knots).map_err(|e| e.to_string())?;
-    Ok((SharedJoint(Arc::new(spline)), warnings))
+    if let Some(f) = path.report.ik_failures.first() {
+        warnings.push(format!(
+            "IK missed its tolerance at {} samples (first at t = {:.3} s: residual {:.2e} m, {:.2e} rad)",
+            path.report.ik_failures.len(),
+            f.time,
+            f.position_residual,
+            f.orientation_residual
+        ));
+    }
+    Ok((SharedJoint(Arc::new(path.trajectory)), warnings))
 }
