@@ -5,7 +5,10 @@
 //! of these per call, and libm's general `sincos` (with its huge-argument
 //! reduction path) was ≈ 10 % of a CRBA/FK pass.
 
-const INV_PIO2: f64 = 6.366_197_723_675_813_824_33e-1;
+// The constants are fdlibm's, digit for digit, so they can be checked against it.
+#![allow(clippy::excessive_precision)]
+
+const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
 const PIO2_1: f64 = 1.570_796_326_734_125_614_17e0;
 const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
 const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
