@@ -168,6 +168,21 @@ fn tracking_task(ctx: &Ctx, task: &str, method: Method, id: &str) -> Result<Outc
         ..Outcome::default()
     };
     tracking_metrics(&mut out, &run, "");
+    if task == "line" && method == Method::Paper {
+        // papers.md: the text says 98 in/s, geometry and timing give ≈ 188 in/s.
+        use armctl_trajectory::CartesianTrajectory;
+        let path = armctl_trajectory::paper::koivo_guo_line().map_err(|e| RunFailure(e.to_string()))?;
+        let v = path
+            .sample(armctl_trajectory::paper::KOIVO_GUO_LINE_PEAK_TIME)
+            .velocity
+            .norm();
+        out.number("peak_hand_speed_m_per_s", v);
+        out.number("peak_hand_speed_in_per_s", v / 0.0254);
+        out.note(format!(
+            "Peak hand speed of the reference: {v:.3} m/s = {:.0} in/s from the geometry and timing (P1 → P2 in 0.6 s, triangular profile peaking at 0.33 s); the paper's text says 98 in/s (2.49 m/s). The run follows the geometry and timing.",
+            v / 0.0254
+        ));
+    }
     warnings_and_status(&mut out, &run);
     for why in convergence_failures(&run) {
         out.fail(why);
