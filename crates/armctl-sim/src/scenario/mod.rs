@@ -72,6 +72,9 @@ pub fn load_with_overrides(
     overrides: &[(String, toml::Value)],
 ) -> Result<Loaded, SimError> {
     let path = path.as_ref();
+    if overrides.is_empty() {
+        return load(path);
+    }
     let origin = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| SimError::Scenario(format!("{origin}: cannot read: {e}")))?;
@@ -83,7 +86,11 @@ pub fn load_with_overrides(
     let scenario: Scenario = toml::Value::Table(table)
         .try_into()
         .map_err(|e: toml::de::Error| {
-            SimError::Scenario(format!("{origin} (with overrides): {}", e.message().trim()))
+            // the same error in the file itself has a line and column
+            match toml::from_str::<Scenario>(&text) {
+                Err(fe) if fe.message().trim() == e.message().trim() => toml_error(&origin, &text, &fe),
+                _ => SimError::Scenario(format!("{origin} (with overrides): {}", e.message().trim())),
+            }
         })?;
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let mut loaded = finish(scenario, &origin, &base)?;
