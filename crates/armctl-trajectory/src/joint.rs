@@ -165,28 +165,27 @@ impl TrapezoidalJoint {
         check_vector("q1", q1, n)?;
         check_vector("vmax", vmax, n)?;
         check_vector("amax", amax, n)?;
-        // Per joint: with blend tb and cruise v = D/(T - tb), a = v/tb.
-        // Minimal T for joint j: if D ≥ v²/a: T = D/v + v/a, else T = 2 sqrt(D/a).
-        let mut duration: f64 = 0.0;
-        let mut blend: f64 = 0.0;
+        // A shared law with blend t_b and duration T gives joint j the speed
+        // D_j/(T − t_b) and acceleration D_j/(t_b (T − t_b)). With
+        // A = max D_j/vmax_j and B = max D_j/amax_j the fastest admissible law
+        // is t_b = B/A, T = A + B/A when B ≤ A² (trapezoid), else the triangle
+        // t_b = √B, T = 2√B.
+        let (mut a_time, mut b_time) = (0.0f64, 0.0f64);
         for j in 0..n {
             positive("vmax", vmax[j])?;
             positive("amax", amax[j])?;
             let d = (q1[j] - q0[j]).abs();
-            let (tj, bj) = if d >= vmax[j] * vmax[j] / amax[j] {
-                (d / vmax[j] + vmax[j] / amax[j], vmax[j] / amax[j])
-            } else {
-                let tb = (d / amax[j]).sqrt();
-                (2.0 * tb, tb)
-            };
-            if tj > duration {
-                duration = tj;
-                blend = bj;
-            }
+            a_time = a_time.max(d / vmax[j]);
+            b_time = b_time.max(d / amax[j]);
         }
-        if duration == 0.0 {
+        if a_time == 0.0 {
             return Err(TrajectoryError::ZeroLength { segment: 0 });
         }
+        let (duration, blend) = if b_time <= a_time * a_time {
+            (a_time + b_time / a_time, b_time / a_time)
+        } else {
+            (2.0 * b_time.sqrt(), b_time.sqrt())
+        };
         Self::new(q0, q1, duration, blend.min(0.5 * duration))
     }
 }

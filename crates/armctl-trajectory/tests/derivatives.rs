@@ -186,6 +186,24 @@ proptest! {
     }
 
     #[test]
+    fn trapezoid_within_limits(q0 in prop::collection::vec(-3.0..3.0f64, 1..7), dq in prop::collection::vec(-2.0..2.0f64, 7), v in prop::collection::vec(0.2..3.0f64, 7), a in prop::collection::vec(0.5..10.0f64, 7), f in 0.0..1.0f64) {
+        let n = q0.len();
+        let q0 = DVector::from_vec(q0);
+        let q1 = &q0 + DVector::from_iterator(n, dq.into_iter().take(n));
+        prop_assume!((&q1 - &q0).amax() > 1e-3);
+        let vmax = DVector::from_iterator(n, v.into_iter().take(n));
+        let amax = DVector::from_iterator(n, a.into_iter().take(n));
+        let traj = TrapezoidalJoint::within_limits(&q0, &q1, &vmax, &amax).unwrap();
+        let s = traj.sample_at(f * traj.duration());
+        for j in 0..n {
+            prop_assert!(s.qd[j].abs() <= vmax[j] * (1.0 + 1e-9));
+            prop_assert!(s.qdd[j].abs() <= amax[j] * (1.0 + 1e-9));
+        }
+        prop_assert!((traj.sample_at(traj.duration()).q - &q1).norm() < 1e-9);
+        check_joint(&traj, f * traj.duration())?;
+    }
+
+    #[test]
     fn via_points_pass_through(pts in prop::collection::vec(prop::collection::vec(-2.0..2.0f64, 3), 2..6), dt in prop::collection::vec(0.2..2.0f64, 6), f in 0.0..1.0f64) {
         let points: Vec<DVector<f64>> = pts.into_iter().map(DVector::from_vec).collect();
         let mut times = vec![0.0];
