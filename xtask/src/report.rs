@@ -66,6 +66,33 @@ fn escape_cell(s: &str) -> String {
     s.replace('|', "\\|").replace('\n', " ")
 }
 
+/// The metrics shown in the summary table for an experiment id.
+fn headline(id: &str) -> &'static [&'static str] {
+    if id == "koivo_guo_line_literal" {
+        &["samples_run", "zero_command_max_hand_error_m"]
+    } else if id == "koivo_guo_repeat" {
+        &["rms_error_per_repeat_rad"]
+    } else if id == "koivo_guo_payload" {
+        &["max_error_per_payload_rad"]
+    } else if id == "koivo_guo_period_sweep" {
+        &["max_error_per_period_rad"]
+    } else if id.starts_with("koivo_guo") {
+        &["max_hand_error_m", "final_error_per_joint"]
+    } else if id == "li_han_3dof_speed_sweep" {
+        &["max_hand_error_m_per_speed", "max_hand_error_m_per_speed_gain18"]
+    } else if id.starts_with("li_han_3dof_lines") {
+        &["max_hand_error_m_per_line"]
+    } else if id.starts_with("li_han_3dof_triangle") {
+        &["max_hand_error_m_per_segment", "min_singular_value_per_segment"]
+    } else if id.starts_with("li_han_3dof_moving_target") {
+        &["time_to_within_1cm_s", "final_hand_error_m"]
+    } else if id.contains("constant_gain") {
+        &["max_hand_error_m", "gain18_max_hand_error_m"]
+    } else {
+        &["max_hand_error_m"]
+    }
+}
+
 /// Renders `REPORT.md`.
 pub fn report_markdown(summary: &Summary, sections: &[Section<'_>]) -> String {
     let mut md = String::new();
@@ -101,10 +128,14 @@ pub fn report_markdown(summary: &Summary, sections: &[Section<'_>]) -> String {
          `cargo xtask reproduce` exit non-zero. All units SI (m, rad, s, V, N m).\n"
     );
     let _ = writeln!(md, "## Summary\n");
-    let _ = writeln!(md, "| experiment | paper | result | claim |");
+    let _ = writeln!(md, "| experiment | paper | result | headline numbers (SI) |");
     let _ = writeln!(md, "|---|---|---|---|");
     for s in sections {
         let r = s.record;
+        let numbers: Vec<String> = headline(&r.id)
+            .iter()
+            .filter_map(|name| r.metrics.get(*name).map(|m| format!("`{name}` {m}")))
+            .collect();
         let _ = writeln!(
             md,
             "| [`{}`](#{}) | {} | {} | {} |",
@@ -112,7 +143,7 @@ pub fn report_markdown(summary: &Summary, sections: &[Section<'_>]) -> String {
             r.id,
             r.paper.id(),
             status(r),
-            escape_cell(&r.claim)
+            escape_cell(&numbers.join("; "))
         );
     }
     md.push('\n');
