@@ -12,7 +12,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use armctl_control::{
-    BlockStc, BlockStcConfig, Controller, EpsilonPolicy, Measurement, Reference, SisoStc, SisoStcConfig,
+    BlockStc, BlockStcConfig, BlockWeight, Controller, EpsilonPolicy, Measurement, Reference, SisoStc,
+    SisoStcConfig,
 };
 use armctl_dynamics::robots;
 use armctl_sim::{DcMotor, Integrator, JointDrive, Plant, RigidBodyPlant, Rng, SensorModel};
@@ -434,16 +435,38 @@ fn guarded_block_stc_on_the_stanford_arm_stays_finite() {
 fn guarded_stcs_track_slow_references_on_the_stanford_arm() {
     let mut c = SisoStc::new(6, SisoStcConfig::guarded(0.015, 6)).unwrap();
     let rms = run_stanford(&mut c, 8_000, 21, true);
+    // The default R of (29) is per joint (BlockWeight::PerJointSquared).
     let mut b = BlockStc::new(BlockStcConfig::guarded(0.015)).unwrap();
     let rms_b = run_stanford(&mut b, 8_000, 21, true);
+    let mut g = BlockStc::new(BlockStcConfig {
+        weight: BlockWeight::GroupFrobeniusSquared,
+        ..BlockStcConfig::guarded(0.015)
+    })
+    .unwrap();
+    let rms_g = run_stanford(&mut g, 8_000, 21, true);
+    eprintln!("SISO {rms:.4?}\nblock per-joint R {rms_b:.4?}\nblock group-norm R {rms_g:.4?}");
     // Koivo–Guo σ = 5 mrad sensor noise: the SISO STC tracks to about it.
     assert!(
         rms.iter().all(|&e| e < 0.02),
         "SISO STC RMS tracking error {rms:?}"
     );
+    // Per-joint R: as good as SISO (measured: equal to 0.1 mrad).
     assert!(
-        rms_b.iter().all(|&e| e < 0.05),
-        "block STC RMS tracking error {rms_b:?}"
+        rms_b
+            .iter()
+            .zip(&rms)
+            .all(|(&b, &s)| b < 0.02 && b <= 1.25 * s + 1e-3),
+        "block STC (per-joint R) RMS tracking error {rms_b:?} vs SISO {rms:?}"
+    );
+    // Group-norm R: half the loop gain, documented as worse (measured 2–10×).
+    assert!(
+        rms_g.iter().all(|&e| e < 0.05),
+        "block STC (group-norm R) RMS tracking error {rms_g:?}"
+    );
+    let worst = |v: &[f64]| v.iter().cloned().fold(0.0f64, f64::max);
+    assert!(
+        worst(&rms_g) > 1.5 * worst(&rms_b),
+        "group-norm R {rms_g:?} should track worse than per-joint R {rms_b:?}"
     );
 }
 

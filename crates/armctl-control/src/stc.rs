@@ -501,14 +501,31 @@ impl Controller for SisoStc {
     }
 }
 
-/// The input weight R of the block cost (29).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The input weight R of the block cost (29), R = diag(‖B̂₀‖²).
+///
+/// Koivo–Guo (29) is ambiguous about what ‖B̂₀‖ is; both readings are here.
+/// With b̂⁰(k−1) in R (as ε in the SISO case) and diagonal B̂₀, (30) is,
+/// per joint j of a group g, uⱼ = b̂⁰ⱼ / (b̂⁰ⱼ² + Rⱼⱼ) · eⱼ:
+///
+/// * [`BlockWeight::PerJointSquared`] (the default of
+///   [`BlockStcConfig::guarded`]): Rⱼⱼ = b̂⁰ⱼ², so uⱼ = eⱼ / (2 b̂⁰ⱼ) —
+///   exactly the SISO law (24) with ε = b̂⁰²;
+/// * [`BlockWeight::GroupFrobeniusSquared`]: Rⱼⱼ = Σ_{l∈g} b̂⁰ₗ², so with
+///   three similar gains uⱼ ≈ eⱼ / (4 b̂⁰ⱼ): half the SISO loop gain.
+///
+/// Measured (docs/control.md): on the Koivo–Guo line the group reading
+/// tracks ten times worse than SISO (max hand error 0.51 m vs 0.045 m for
+/// the per-joint reading, 0.049 m for SISO).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum BlockWeight {
-    /// R = ‖B̂₀‖² I per group with ‖·‖ the Frobenius norm of the group's
-    /// diagonal B̂₀ (= √Σ b̂⁰ⱼ²): the reading used here of (29)'s
-    /// diag(‖B̂₀‖²); for a single joint it is the SISO ε = b̂⁰².
+    /// R = ‖B̂₀,g‖² I per group g, ‖·‖ the Frobenius norm of the group's
+    /// diagonal B̂₀ (= √Σ b̂⁰ⱼ²); for a single joint it is the SISO
+    /// ε = b̂⁰². Halves the loop gain of a group of three similar joints
+    /// relative to SISO. Was the default before the per-joint reading.
     GroupFrobeniusSquared,
-    /// R = diag(b̂⁰ⱼ²): each joint weighted by its own gain (the SISO ε per joint).
+    /// R = diag(b̂⁰ⱼ²): each joint weighted by its own gain, so (30) reduces
+    /// row by row to the SISO law (24) with ε = b̂⁰² (the default).
+    #[default]
     PerJointSquared,
     /// R = r I, r ≥ 0.
     Constant(f64),
@@ -551,7 +568,9 @@ pub struct BlockStcConfig {
 
 impl BlockStcConfig {
     /// The paper's two groups (joints 1–3, 4–6) with the guarded settings
-    /// of [`SisoStcConfig::guarded`].
+    /// of [`SisoStcConfig::guarded`] and R = diag(b̂⁰ⱼ²)
+    /// ([`BlockWeight::PerJointSquared`], the reading that reduces to the
+    /// SISO law; see [`BlockWeight`]).
     pub fn guarded(period: f64) -> Self {
         BlockStcConfig {
             period,
@@ -563,7 +582,7 @@ impl BlockStcConfig {
             guards: Guards::default(),
             b0_sign: vec![1.0; 6],
             b0_floor: Some(GainFloor { floor: 5e-3 }),
-            weight: BlockWeight::GroupFrobeniusSquared,
+            weight: BlockWeight::default(),
             position_gain: 0.5,
             velocity_reference: VelocityReference::Nominal,
             voltage_limit: 40.0,
@@ -573,7 +592,8 @@ impl BlockStcConfig {
     }
 
     /// The paper's literal start for the block case: Â₂(0) = I, B̂ = 0,
-    /// ĥ = 0, P(0) = 10⁴ I, μ = 0.95, no guards; 0/0 is an error.
+    /// ĥ = 0, P(0) = 10⁴ I, μ = 0.95, no guards; 0/0 is an error. R as in
+    /// [`BlockStcConfig::guarded`].
     pub fn paper_literal(period: f64) -> Self {
         BlockStcConfig {
             initial_b0: 0.0,

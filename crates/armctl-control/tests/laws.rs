@@ -565,3 +565,61 @@ fn block_stc_structural_zeros_stay_zero() {
         assert!(other.clone().all(|l| !sel.contains(&l)));
     }
 }
+
+/// R of (29) on a real group of three: with the default
+/// [`BlockWeight::PerJointSquared`] the block law (30) is the SISO law (24)
+/// with ε = b̂⁰² row by row (u = e/(2b̂⁰)); the group-norm reading
+/// R = Σ b̂⁰ₗ² I has half that gain when the three b̂⁰ are equal
+/// (u = b/(b² + 3b²) · e = e/(4b̂⁰)). Checked on the first two samples, where
+/// no estimator has updated yet and both controllers act on θ̂(0).
+#[test]
+fn block_stc_weight_readings_against_the_siso_law() {
+    let t = 0.01;
+    assert_eq!(BlockStcConfig::guarded(t).weight, BlockWeight::PerJointSquared);
+    let groups = vec![vec![0, 1, 2]];
+    let mut siso = SisoStc::new(3, SisoStcConfig::guarded(t, 3)).unwrap();
+    let per_joint = BlockStcConfig {
+        groups: groups.clone(),
+        b0_sign: vec![1.0; 3],
+        ..BlockStcConfig::guarded(t)
+    };
+    let group_norm = BlockStcConfig {
+        weight: BlockWeight::GroupFrobeniusSquared,
+        ..per_joint.clone()
+    };
+    let mut per_joint = BlockStc::new(per_joint).unwrap();
+    let mut group_norm = BlockStc::new(group_norm).unwrap();
+    let (mut us, mut up, mut ug) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+    let (q, qd) = ([0.05, -0.02, 0.1], [0.01, 0.0, -0.03]);
+    for k in 0..2 {
+        let mut js = JointSample::zeros(3);
+        for j in 0..3 {
+            js.q[j] = q[j] + 0.002 * (j as f64 + 1.0);
+            js.qd[j] = 0.1 + 0.05 * (j + k) as f64;
+            js.qdd[j] = 0.5;
+        }
+        let r = Reference {
+            joint: Some(js),
+            cartesian: None,
+        };
+        let m = meas(&q, &qd);
+        siso.step(&m, &r, &mut us).unwrap();
+        per_joint.step(&m, &r, &mut up).unwrap();
+        group_norm.step(&m, &r, &mut ug).unwrap();
+        for j in 0..3 {
+            assert!(us[j].abs() > 1e-3 && us[j].abs() < 40.0, "unsaturated: {us:?}");
+            assert!(
+                (up[j] - us[j]).abs() <= 1e-12 * us[j].abs(),
+                "k = {k}, joint {j}: per-joint {} vs SISO {}",
+                up[j],
+                us[j]
+            );
+            assert!(
+                (ug[j] - 0.5 * us[j]).abs() <= 1e-12 * us[j].abs(),
+                "k = {k}, joint {j}: group norm {} vs SISO/2 {}",
+                ug[j],
+                0.5 * us[j]
+            );
+        }
+    }
+}
