@@ -122,7 +122,7 @@ pub fn report_markdown(summary: &Summary, sections: &[Section<'_>]) -> String {
     let _ = writeln!(
         md,
         "Pass criteria are derived from each paper's claim and were fixed before the \
-         results were seen (`docs/reproduce.md`). A claim that is not met is reported as \
+         results were seen ([`docs/reproduce.md`](../../docs/reproduce.md), which also lists every reading of the papers and every setting chosen where they are silent). A claim that is not met is reported as \
          FAIL, with the reason; it is not a failure of the command. An experiment that \
          could not run at all (missing or broken scenario, internal error) makes \
          `cargo xtask reproduce` exit non-zero. All units SI (m, rad, s, V, N m).\n"
