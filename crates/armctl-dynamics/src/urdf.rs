@@ -73,17 +73,23 @@ pub(crate) fn find_line(text: &str, element: &str, name: &str) -> Option<usize> 
 
 /// True if the `<link name="name">` element has an `<inertial>` child.
 fn link_has_inertial(text: &str, name: &str) -> bool {
-    let Some(line) = find_line(text, "link", name) else {
-        return true; // cannot tell; do not warn
+    element_has_child(text, "link", name, "<inertial")
+}
+
+/// True if the first `<element name="name">` in `text` contains `child`
+/// (true when the element cannot be located: then nothing is reported).
+fn element_has_child(text: &str, element: &str, name: &str, child: &str) -> bool {
+    let Some(line) = find_line(text, element, name) else {
+        return true;
     };
-    // Byte offset of that line, then the tag from there.
     let start = text
         .split_inclusive('\n')
         .take(line - 1)
         .map(str::len)
         .sum::<usize>();
     let rest = &text[start..];
-    let Some(tag_start) = rest.find("<link") else {
+    let open = format!("<{element}");
+    let Some(tag_start) = rest.find(&open) else {
         return true;
     };
     let rest = &rest[tag_start..];
@@ -93,8 +99,9 @@ fn link_has_inertial(text: &str, name: &str) -> bool {
     if rest[..tag_end].ends_with('/') {
         return false;
     }
-    let body_end = rest.find("</link>").unwrap_or(rest.len());
-    rest[..body_end].contains("<inertial")
+    let close = format!("</{element}>");
+    let body_end = rest.find(&close).unwrap_or(rest.len());
+    rest[..body_end].contains(child)
 }
 
 fn link_inertia(l: &urdf_rs::Link) -> Result<Inertia, ModelError> {
@@ -288,11 +295,19 @@ fn build(text: &str) -> Result<Model, ModelError> {
                     ));
                 }
                 let axis = Unit::new_normalize(a);
-                let bounded = JointLimits {
-                    lower: j.limit.lower,
-                    upper: j.limit.upper,
-                    velocity: j.limit.velocity,
-                    effort: j.limit.effort,
+                let bounded = if element_has_child(text, "joint", &j.name, "<limit") {
+                    JointLimits {
+                        lower: j.limit.lower,
+                        upper: j.limit.upper,
+                        velocity: j.limit.velocity,
+                        effort: j.limit.effort,
+                    }
+                } else {
+                    // urdf-rs would read 0..0 with zero effort and velocity.
+                    if j.joint_type != urdf_rs::JointType::Continuous {
+                        b.warn(format!("joint '{}' has no <limit>: treated as unlimited", j.name));
+                    }
+                    JointLimits::unlimited()
                 };
                 let (joint_type, limits) = match j.joint_type {
                     urdf_rs::JointType::Prismatic => (JointType::Prismatic { axis }, bounded),

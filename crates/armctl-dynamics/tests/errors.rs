@@ -60,6 +60,27 @@ fn valid_template_loads_and_warns_about_missing_inertial() {
 }
 
 #[test]
+fn missing_limit_is_unlimited_with_a_warning() {
+    let text = urdf(INERTIAL, "revolute", "0 1 0", "").replacen(
+        r#"<limit lower="-3" upper="3" effort="10" velocity="2"/>"#,
+        "",
+        1,
+    );
+    let m = Model::from_urdf_str(&text).unwrap();
+    assert_eq!(m.joints()[0].limits, JointLimits::unlimited());
+    assert_eq!(m.joints()[1].limits.upper, 3.0);
+    assert!(
+        m.warnings().iter().any(|w| w.contains("'j1' has no <limit>")),
+        "{:?}",
+        m.warnings()
+    );
+    // A continuous joint needs no limit and gets no warning.
+    let text = text.replacen(r#"type="revolute""#, r#"type="continuous""#, 1);
+    let m = Model::from_urdf_str(&text).unwrap();
+    assert!(!m.warnings().iter().any(|w| w.contains("<limit>")));
+}
+
+#[test]
 fn negative_mass_names_link_and_line() {
     let bad = INERTIAL.replace("value=\"1.0\"", "value=\"-2.0\"");
     let text = urdf(&bad, "revolute", "0 1 0", "");
