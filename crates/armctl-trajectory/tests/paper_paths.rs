@@ -237,3 +237,33 @@ fn curve17_on_puma560() {
         assert!(r.limit_violations.iter().any(|v| v.joint == 0));
     }
 }
+
+#[test]
+fn singular_values_along_the_joint_path_match_the_report() {
+    use armctl_trajectory::singularity::{singular_values_along, TaskRows};
+    let model = common::li_han();
+    let line = &paper::li_han_lines().unwrap()[2];
+    let out = convert(
+        &model,
+        line,
+        &paper::seeds::LI_HAN_LINES[2],
+        OrientationMode::PositionOnly,
+        0.01,
+    );
+    let profile =
+        singular_values_along(&model, model.tip(), &out.trajectory, 0.01, TaskRows::Position).unwrap();
+    assert_eq!(profile.values.len(), out.report.singular_values.len());
+    for (a, b) in profile.values.iter().zip(&out.report.singular_values) {
+        for (x, y) in a.iter().zip(b) {
+            assert!((x - y).abs() < 1e-9);
+        }
+    }
+    let (min, at) = profile.minimum();
+    assert!(min < 1e-6 && (at - 2.0).abs() < 0.011);
+    // and the tabulated joint path is the spline at the clock's times.
+    let table = out.trajectory.tabulate(0.01).unwrap();
+    assert_eq!(table.samples.len(), out.samples.len());
+    for (a, b) in table.samples.iter().zip(&out.samples) {
+        assert!((&a.q - &b.q).norm() < 1e-12 && (&a.qd - &b.qd).norm() < 1e-9);
+    }
+}
