@@ -133,8 +133,12 @@ fn log_tick(v: f64) -> String {
 
 /// Tick label of a linear axis: plain decimals without float noise
 /// (`0.30000000000000004` → `0.3`), exponent form below 1e-3 or from 1e5.
-fn linear_tick(v: f64) -> String {
+fn linear_tick(v: f64, span: f64) -> String {
     let a = v.abs();
+    // A tick that should be 0 often arrives as ±5.55e-17.
+    if a <= 1e-9 * span.abs() {
+        return "0".into();
+    }
     if v == 0.0 || !v.is_finite() {
         return format!("{v}");
     }
@@ -149,10 +153,11 @@ fn linear_tick(v: f64) -> String {
 /// Configures the mesh and draws every series and the legend of one panel.
 /// A macro because the linear and log charts have different coordinate types.
 macro_rules! draw_panel {
-    ($chart:ident, $fig:expr, $panel:expr, $last:expr, $y_fmt:expr) => {{
+    ($chart:ident, $fig:expr, $panel:expr, $last:expr, $x_span:expr, $y_fmt:expr) => {{
         let x_desc = if $last { $fig.x_label.as_str() } else { "" };
         $chart
             .configure_mesh()
+            .x_label_formatter(&|v: &f64| linear_tick(*v, $x_span))
             .y_label_formatter($y_fmt)
             .x_desc(x_desc)
             .y_desc($panel.y_label.as_str())
@@ -225,10 +230,13 @@ fn draw<DB: DrawingBackend>(fig: &Figure, root: &DrawingArea<DB, Shift>) -> Resu
             let mut chart = builder
                 .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
                 .map_err(render_error)?;
-            draw_panel!(chart, fig, panel, last, &|v: &f64| log_tick(*v));
+            draw_panel!(chart, fig, panel, last, x1 - x0, &|v: &f64| log_tick(*v));
         } else {
             let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(render_error)?;
-            draw_panel!(chart, fig, panel, last, &|v: &f64| linear_tick(*v));
+            draw_panel!(chart, fig, panel, last, x1 - x0, &|v: &f64| linear_tick(
+                *v,
+                y1 - y0
+            ));
         }
     }
     Ok(())
@@ -245,9 +253,10 @@ mod tests {
         assert_eq!(log_tick(0.01), "0.01");
         assert_eq!(log_tick(100.0), "100");
         assert_eq!(log_tick(2.5e-4), "2.5e-4");
-        assert_eq!(linear_tick(0.30000000000000004), "0.3");
-        assert_eq!(linear_tick(-1.5), "-1.5");
-        assert_eq!(linear_tick(2e-5), "2e-5");
-        assert_eq!(linear_tick(0.0), "0");
+        assert_eq!(linear_tick(0.30000000000000004, 1.0), "0.3");
+        assert_eq!(linear_tick(-1.5, 1.0), "-1.5");
+        assert_eq!(linear_tick(2e-5, 1e-4), "2e-5");
+        assert_eq!(linear_tick(0.0, 1.0), "0");
+        assert_eq!(linear_tick(-5.55e-17, 0.8), "0");
     }
 }
