@@ -46,6 +46,9 @@ pub trait Plant {
     fn evaluations(&self) -> u64 {
         0
     }
+    /// Snaps the plant clock to `t` (the runner calls it at every sample
+    /// instant so summed step lengths do not drift). Default: nothing.
+    fn sync_time(&mut self, _t: f64) {}
 }
 
 /// Sensor model: Gaussian noise per joint and optional encoder quantisation.
@@ -450,6 +453,9 @@ impl Plant for RigidBodyPlant {
     }
     fn evaluations(&self) -> u64 {
         self.ws.evaluations
+    }
+    fn sync_time(&mut self, t: f64) {
+        self.t = t;
     }
 }
 

@@ -359,6 +359,7 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
                 step_index += 1;
                 self.check_state(step_index)?;
             }
+            self.plant.sync_time(t_start + (k + 1) as f64 * period);
             if self.config.delay_samples == 1 {
                 self.held.copy_from_slice(&self.applied);
             }
