@@ -8,8 +8,14 @@
 //!   [`CircleArc`], [`ParametricCurve`], [`Polyline`], orientation
 //!   ([`OrientationPath`], [`Oriented`]) and composition ([`Hold`],
 //!   [`Reversed`], [`Sequence`]).
+//! * Joint profiles: [`QuinticJoint`], [`TrapezoidalJoint`], [`QuinticSpline`].
+//! * Inverse kinematics: [`IkSolver`] (damped least squares, any model and
+//!   frame) and [`PumaIk`] (closed form, eight branches); [`cartesian_to_joint`]
+//!   turns a Cartesian path into a joint path with a [`ConversionReport`];
+//!   [`singularity`] gives Jacobian singular values along a path.
 //! * [`units`]: `inches`, `degrees`, `pounds` → SI, at the edges.
-//! * [`paper`]: the Koivo–Guo and Li–Han reference paths by name.
+//! * [`paper`]: the Koivo–Guo and Li–Han reference paths by name, with IK
+//!   seeds; frames and choices in `docs/trajectory.md`.
 //!
 //! Every constructor validates its input and returns a typed
 //! [`TrajectoryError`]; sampling never allocates.
