@@ -7,7 +7,7 @@
 //! 2. The guarded Koivo–Guo SISO STC (22)–(24) learning an unknown
 //!    first-order-plus-delay velocity plant of the form (22).
 //!
-//! Run: `cargo run -p armctl-control --example quickstart --release`
+//! Run: `cargo run -p armctl-control --example control_quickstart --release`
 
 use armctl_control::{
     Controller, LiHanConfig, LiHanController, LiHanGain, Measurement, Reference, SisoStc, SisoStcConfig,
