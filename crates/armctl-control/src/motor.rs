@@ -28,6 +28,9 @@
 //! Rotor inertia and friction terms in the inverse are optional
 //! ([`InverseMotorTerms`]): a controller rarely knows q̈, so by default it
 //! uses the reference acceleration when one is given, else zero.
+//! [`MotorParameters::torque_for_voltage`] is the exact inverse of that map
+//! (same terms, same q̈), which [`VoltageAdapter`] uses to report the
+//! applied torque back to the controller it wraps.
 
 use crate::interface::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
 use crate::util;
@@ -109,6 +112,28 @@ impl MotorParameters {
         }
         self.resistance / self.torque_constant * motor_torque + self.back_emf * wm
     }
+
+    /// Exact inverse of [`MotorParameters::voltage_for_torque`] with the
+    /// same `terms`: the joint torque τ for which
+    /// `voltage_for_torque(τ, qd, qdd, terms) == voltage`, i.e.
+    /// τ = G [Kt (V − Ke G q̇)/R − (G Jm q̈) − (Bm G q̇ + τ_c(G q̇))], the
+    /// bracketed terms only where `terms` compensates them. With both terms
+    /// on and the true q̈ this is [`MotorParameters::joint_torque`]; with a
+    /// term off it is the torque the *model that produced the voltage*
+    /// attributes to it (what a torque controller behind
+    /// [`VoltageAdapter`] should be told it applied).
+    pub fn torque_for_voltage(&self, voltage: f64, qd: f64, qdd: f64, terms: InverseMotorTerms) -> f64 {
+        let g = self.gear_ratio;
+        let wm = g * qd;
+        let mut motor_torque = self.torque_constant * (voltage - self.back_emf * wm) / self.resistance;
+        if terms.rotor_inertia {
+            motor_torque -= self.rotor_inertia * g * qdd;
+        }
+        if terms.friction {
+            motor_torque -= self.viscous * wm + self.coulomb_torque(wm);
+        }
+        g * motor_torque
+    }
 }
 
 /// Which optional terms the inverse motor model compensates.
@@ -140,6 +165,8 @@ pub struct VoltageAdapter<C> {
     voltage_limit: f64,
     torque: Vec<f64>,
     last_qd: Vec<f64>,
+    /// The q̈ the last step's inverse model used (reference q̈, or 0).
+    last_qdd: Vec<f64>,
     name: String,
 }
 
@@ -183,6 +210,7 @@ impl<C: Controller> VoltageAdapter<C> {
             voltage_limit,
             torque: vec![0.0; n],
             last_qd: vec![0.0; n],
+            last_qdd: vec![0.0; n],
             name,
         })
     }
@@ -218,6 +246,7 @@ impl<C: Controller> Controller for VoltageAdapter<C> {
         self.inner.reset();
         self.torque.iter_mut().for_each(|v| *v = 0.0);
         self.last_qd.iter_mut().for_each(|v| *v = 0.0);
+        self.last_qdd.iter_mut().for_each(|v| *v = 0.0);
     }
     fn step(
         &mut self,
@@ -238,15 +267,31 @@ impl<C: Controller> Controller for VoltageAdapter<C> {
             let v = self.motors[j].voltage_for_torque(self.torque[j], qd, qdd, self.terms);
             command[j] = v.clamp(-self.voltage_limit, self.voltage_limit);
             self.last_qd[j] = qd;
+            self.last_qdd[j] = qdd;
         }
         util::check_finite_command(measurement.t, command)
     }
+    /// Tells the inner controller the torque the applied voltage stands for,
+    /// through the exact inverse of the map the last step used
+    /// ([`MotorParameters::torque_for_voltage`]: same terms, same measured
+    /// q̇, same q̈ — the reference's, since q̈ is not measured). So an
+    /// unsaturated command reports back exactly the torque the inner
+    /// controller asked for, and a clamped one the torque of the clamped
+    /// voltage under the same model. (Before the second-pass review this
+    /// used the forward model with q̈ = 0 and all friction terms, which
+    /// reported τ + G² Jm q̈_d — and −G τ_f with friction compensation off —
+    /// as "applied" even when nothing saturated.)
     fn applied(&mut self, applied: &[f64]) {
-        // Tell the inner controller the torque the applied voltage delivers
-        // at the last measured speed (q̈ unknown: rotor inertia omitted).
         let n = self.dof().min(applied.len());
         for j in 0..n {
-            self.torque[j] = self.motors[j].joint_torque(applied[j], self.last_qd[j], 0.0);
+            if applied[j].is_finite() {
+                self.torque[j] = self.motors[j].torque_for_voltage(
+                    applied[j],
+                    self.last_qd[j],
+                    self.last_qdd[j],
+                    self.terms,
+                );
+            }
         }
         self.inner.applied(&self.torque[..n]);
     }

@@ -623,3 +623,110 @@ fn block_stc_weight_readings_against_the_siso_law() {
         }
     }
 }
+
+/// A torque controller that commands a fixed torque and records what it is
+/// told was applied.
+struct Recorder {
+    tau: Vec<f64>,
+    told: Vec<f64>,
+}
+
+impl Controller for Recorder {
+    fn name(&self) -> &str {
+        "recorder"
+    }
+    fn dof(&self) -> usize {
+        self.tau.len()
+    }
+    fn period(&self) -> f64 {
+        0.001
+    }
+    fn reference_kind(&self) -> ReferenceKind {
+        ReferenceKind::Joint
+    }
+    fn output_kind(&self) -> Actuation {
+        Actuation::Torque
+    }
+    fn reset(&mut self) {}
+    fn step(&mut self, _: &Measurement, _: &Reference, command: &mut [f64]) -> Result<(), ControlError> {
+        command.copy_from_slice(&self.tau);
+        Ok(())
+    }
+    fn applied(&mut self, applied: &[f64]) {
+        self.told.copy_from_slice(applied);
+    }
+}
+
+/// `VoltageAdapter::applied` inverts the same motor map its step used (rotor
+/// inertia with the reference q̈, friction as configured): an unsaturated
+/// voltage reports back exactly the commanded torque, for every choice of
+/// `InverseMotorTerms`; a clamped one the torque whose voltage is the limit.
+/// (The forward model with q̈ = 0, used before, was off by G² Jm q̈_d.)
+#[test]
+fn voltage_adapter_reports_the_applied_torque_through_its_own_inverse() {
+    let motor = MotorParameters {
+        torque_constant: 0.2,
+        back_emf: 0.2,
+        resistance: 1.5,
+        gear_ratio: -100.0,
+        rotor_inertia: 2e-4,
+        viscous: 1e-3,
+        coulomb: (0.02, -0.03),
+    };
+    let tau = vec![3.0, -2.0, 0.5];
+    let qd = [0.4, -0.3, 0.0];
+    let mut js = JointSample::zeros(3);
+    js.qdd = DVector::from_column_slice(&[5.0, -8.0, 2.0]);
+    let r = Reference {
+        joint: Some(js),
+        cartesian: None,
+    };
+    for (rotor_inertia, friction) in [(true, true), (true, false), (false, true), (false, false)] {
+        let terms = InverseMotorTerms {
+            rotor_inertia,
+            friction,
+        };
+        let inner = Recorder {
+            tau: tau.clone(),
+            told: vec![f64::NAN; 3],
+        };
+        let mut c = VoltageAdapter::new(inner, vec![motor; 3], terms, f64::INFINITY).unwrap();
+        let mut v = [0.0; 3];
+        c.step(&meas(&[0.0; 3], &qd), &r, &mut v).unwrap();
+        c.applied(&v);
+        for j in 0..3 {
+            let told = c.inner().told[j];
+            assert!(
+                (told - tau[j]).abs() < 1e-12 * (1.0 + tau[j].abs()),
+                "{terms:?} joint {j}: told {told}, commanded {}",
+                tau[j]
+            );
+        }
+        // Clamped: the reported torque maps back to the limit voltage.
+        let inner = Recorder {
+            tau: vec![300.0, -300.0, 0.5],
+            told: vec![f64::NAN; 3],
+        };
+        let mut c = VoltageAdapter::new(inner, vec![motor; 3], terms, 10.0).unwrap();
+        c.step(&meas(&[0.0; 3], &qd), &r, &mut v).unwrap();
+        assert_eq!(v[0].abs(), 10.0);
+        assert_eq!(v[1].abs(), 10.0);
+        c.applied(&v);
+        for j in 0..3 {
+            let told = c.inner().told[j];
+            let back = motor.voltage_for_torque(told, qd[j], r.joint.as_ref().unwrap().qdd[j], terms);
+            assert!(
+                (back - v[j]).abs() < 1e-9,
+                "{terms:?} joint {j}: {back} vs {}",
+                v[j]
+            );
+        }
+        assert!(c.inner().told[0].abs() < 300.0 && c.inner().told[1].abs() < 300.0);
+    }
+    // With both terms and the true q̈ the inverse is the forward model.
+    let (v0, qd0, qdd0) = (12.0, 0.3, -4.0);
+    let both = InverseMotorTerms::default();
+    assert!(
+        (motor.torque_for_voltage(v0, qd0, qdd0, both) - motor.joint_torque(v0, qd0, qdd0)).abs() < 1e-12
+    );
+}
