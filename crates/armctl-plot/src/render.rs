@@ -131,23 +131,30 @@ fn log_tick(v: f64) -> String {
     }
 }
 
-/// Tick label of a linear axis: plain decimals without float noise
-/// (`0.30000000000000004` → `0.3`), exponent form below 1e-3 or from 1e5.
+/// Tick label of a linear axis spanning `span`: plain decimals without float
+/// noise (`0.30000000000000004` → `0.3`, `-5.55e-17` → `0`), with as many
+/// digits as the span needs; exponent form on axes spanning less than 1e-3
+/// or for magnitudes from 1e5, so one axis never mixes the two.
 fn linear_tick(v: f64, span: f64) -> String {
     let a = v.abs();
-    // A tick that should be 0 often arrives as ±5.55e-17.
-    if a <= 1e-9 * span.abs() {
+    let span = span.abs();
+    if a <= 1e-9 * span || v == 0.0 {
         return "0".into();
     }
-    if v == 0.0 || !v.is_finite() {
+    if !v.is_finite() {
         return format!("{v}");
     }
-    if !(1e-3..1e5).contains(&a) {
+    if span < 1e-3 || a >= 1e5 {
         let s = log_tick(a);
         return if v < 0.0 { format!("-{s}") } else { s };
     }
-    let s = format!("{v:.6}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
+    let digits = (3 - span.log10().floor() as i32).clamp(0, 9) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
 }
 
 /// Configures the mesh and draws every series and the legend of one panel.
@@ -258,5 +265,8 @@ mod tests {
         assert_eq!(linear_tick(2e-5, 1e-4), "2e-5");
         assert_eq!(linear_tick(0.0, 1.0), "0");
         assert_eq!(linear_tick(-5.55e-17, 0.8), "0");
+        assert_eq!(linear_tick(8e-4, 1.5e-3), "0.0008");
+        assert_eq!(linear_tick(0.0012, 1.5e-3), "0.0012");
+        assert_eq!(linear_tick(250.0, 1000.0), "250");
     }
 }
