@@ -6,7 +6,7 @@ use nalgebra::{DVector, Matrix6, Vector6};
 use crate::data::{check_arg, check_data, check_result, Data};
 use crate::error::DynamicsError;
 use crate::model::{JointModel, Model, NO_PARENT};
-use crate::spatial::{Motion, Se3};
+use crate::spatial::{skew, Motion, Se3};
 
 #[inline(always)]
 fn s6(jm: &JointModel) -> Vector6<f64> {
@@ -18,12 +18,29 @@ fn s6(jm: &JointModel) -> Vector6<f64> {
     }
 }
 
-/// `Xᵀ A X` for the motion transform X from parent to child (A in child
-/// coordinates, result in parent coordinates), without forming X.
+/// `Xᵀ A X` for the motion transform X from parent to child (A symmetric,
+/// in child coordinates; result in parent coordinates), by 3×3 blocks:
+/// Xᵀ = T·diag(R, R) with T = [[1, p̂], [0, 1]], so with M = diag(R) A diag(R)ᵀ
+/// the result is [[M11 + p̂M21 − M12p̂ − p̂M22p̂, M12 + p̂M22], [·ᵀ, M22]].
 #[inline(always)]
 fn congruence(x: &Se3, a: &Matrix6<f64>) -> Matrix6<f64> {
-    let xm = x.motion_matrix_inv();
-    xm.transpose() * a * xm
+    let r = &x.r;
+    let a11 = a.fixed_view::<3, 3>(0, 0);
+    let a12 = a.fixed_view::<3, 3>(0, 3);
+    let a22 = a.fixed_view::<3, 3>(3, 3);
+    let m11 = r * a11 * r.transpose();
+    let m12 = r * a12 * r.transpose();
+    let m22 = r * a22 * r.transpose();
+    let ph = skew(&x.p);
+    let ph_m22 = ph * m22;
+    let n12 = m12 + ph_m22;
+    let n11 = m11 + ph * m12.transpose() - m12 * ph - ph_m22 * ph;
+    let mut out = Matrix6::zeros();
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&n11);
+    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&n12);
+    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&n12.transpose());
+    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&m22);
+    out
 }
 
 /// Forward dynamics q̈ = M⁻¹(τ − C q̇ − g) (ABA), into `data.qdd`.
@@ -105,4 +122,22 @@ pub fn aba<'d>(
     }
     check_result("aba", d.qdd.as_slice())?;
     Ok(&d.qdd)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn block_congruence_equals_matrix_product() {
+        let x = Se3 {
+            r: *nalgebra::Rotation3::from_euler_angles(0.4, -0.3, 1.2).matrix(),
+            p: nalgebra::Vector3::new(0.2, -0.5, 0.7),
+        };
+        let b = Matrix6::from_fn(|i, j| ((i * 7 + j * 3) % 11) as f64 * 0.1 - 0.4);
+        let a = b * b.transpose() + Matrix6::identity();
+        let xm = x.motion_matrix_inv();
+        let want = xm.transpose() * a * xm;
+        assert!((congruence(&x, &a) - want).abs().max() < 1e-12);
+    }
 }

@@ -200,7 +200,9 @@ impl Se3 {
         }
     }
 
-    /// 6×6 motion transform matrix from frame a to frame b (for ABA).
+    /// 6×6 motion transform matrix from frame a to frame b (reference form
+    /// for the tests of the 3×3-block algebra).
+    #[cfg(test)]
     pub fn motion_matrix_inv(&self) -> Matrix6<f64> {
         // v_b = Rᵀ v_a  + Rᵀ (ω_a × p) = Rᵀ v_a − Rᵀ p̂ ω_a
         let rt = self.r.transpose();
