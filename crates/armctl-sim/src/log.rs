@@ -4,8 +4,9 @@
 //! Columns (joint `i` = 0..n, parameter `p` from `Controller::parameter_names`):
 //! `t`, `q_i`, `qd_i` (true), `qm_i`, `qdm_i` (measured), `qref_i`, `qdref_i`
 //! (joint reference; the true start when there is none), `tip_x/y/z`,
-//! `tip_qw/qx/qy/qz` (tip orientation quaternion), `tipref_x/y/z` (the
-//! Cartesian reference, or the forward kinematics of the joint reference),
+//! `tip_qw/qx/qy/qz` (tip orientation quaternion), `tipref_x/y/z` and
+//! `tipref_qw/qx/qy/qz` (the Cartesian reference — orientation NaN when it
+//! prescribes none — or the forward kinematics of the joint reference),
 //! `u_i` (command as computed), `ua_i` (after saturation), `tau_i` (joint
 //! torque the drives deliver at the sample), `energy` (mechanical, J), then
 //! `p_<name>` per controller parameter.
@@ -56,29 +57,34 @@ impl Layout {
     pub fn tipref(&self) -> usize {
         8 + 6 * self.n
     }
+    /// Tip reference orientation quaternion w column (then x, y, z; NaN when
+    /// the reference prescribes none).
+    pub fn tipref_rot(&self) -> usize {
+        11 + 6 * self.n
+    }
     /// First command column.
     pub fn u(&self) -> usize {
-        11 + 6 * self.n
+        15 + 6 * self.n
     }
     /// First applied (saturated) command column.
     pub fn ua(&self) -> usize {
-        11 + 7 * self.n
+        15 + 7 * self.n
     }
     /// First joint torque column.
     pub fn tau(&self) -> usize {
-        11 + 8 * self.n
+        15 + 8 * self.n
     }
     /// Energy column.
     pub fn energy(&self) -> usize {
-        11 + 9 * self.n
+        15 + 9 * self.n
     }
     /// First parameter column.
     pub fn params(&self) -> usize {
-        12 + 9 * self.n
+        16 + 9 * self.n
     }
     /// Number of columns.
     pub fn width(&self) -> usize {
-        12 + 9 * self.n + self.p
+        16 + 9 * self.n + self.p
     }
 }
 
@@ -128,7 +134,15 @@ impl Log {
         for c in ["tip_x", "tip_y", "tip_z", "tip_qw", "tip_qx", "tip_qy", "tip_qz"] {
             columns.push(c.into());
         }
-        for c in ["tipref_x", "tipref_y", "tipref_z"] {
+        for c in [
+            "tipref_x",
+            "tipref_y",
+            "tipref_z",
+            "tipref_qw",
+            "tipref_qx",
+            "tipref_qy",
+            "tipref_qz",
+        ] {
             columns.push(c.into());
         }
         for prefix in ["u", "ua", "tau"] {

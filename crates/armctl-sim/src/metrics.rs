@@ -30,6 +30,9 @@ pub struct Metrics {
     pub max_hand_error_m: f64,
     /// Hand position error at the last sample (m).
     pub final_hand_error_m: f64,
+    /// Max angle between the tip orientation and the reference's (rad; NaN
+    /// when the reference prescribes no orientation).
+    pub max_orientation_error_rad: f64,
     /// RMS of the applied command per joint (N m, N or V).
     pub rms_command_per_joint: Vec<f64>,
     /// Max |applied command| per joint.
@@ -70,7 +73,23 @@ impl Log {
         let (mut hsq, mut hmx, mut hfin) = (0.0, 0.0f64, f64::NAN);
         let (mut rsq, mut rmx, mut rcount) = (0.0, 0.0f64, 0usize);
         let mut work = 0.0;
+        let mut rot_max = f64::NAN;
         for r in &rows {
+            let (a, b) = (
+                &r[l.tip() + 3..l.tip() + 7],
+                &r[l.tipref_rot()..l.tipref_rot() + 4],
+            );
+            if b[0].is_finite() {
+                let dot = (a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3])
+                    .abs()
+                    .min(1.0);
+                let angle = 2.0 * dot.acos();
+                rot_max = if rot_max.is_nan() {
+                    angle
+                } else {
+                    rot_max.max(angle)
+                };
+            }
             let mut s_any = false;
             for i in 0..n {
                 let e = (r[l.q() + i] - r[l.qref() + i]).abs();
@@ -124,6 +143,7 @@ impl Log {
             rms_hand_error_m: (hsq / mf).sqrt(),
             max_hand_error_m: hmx,
             final_hand_error_m: hfin,
+            max_orientation_error_rad: rot_max,
             rms_command_per_joint: usq.iter().map(|s| (s / mf).sqrt()).collect(),
             max_command_per_joint: umx,
             saturated_fraction: any_sat as f64 / mf,

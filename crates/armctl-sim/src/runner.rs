@@ -418,14 +418,22 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
         let r = tip.rotation;
         let tp = l.tip();
         row[tp..tp + 7].copy_from_slice(&[p.x, p.y, p.z, r.w, r.i, r.j, r.k]);
-        let pref = match (&self.refs.cartesian, &self.refs.joint) {
-            (Some(c), _) => c.position,
-            (None, Some(j)) => self.plant.tip_pose_at(j.q.as_slice()).translation.vector,
-            (None, None) => self.plant.tip_pose_at(&self.q0).translation.vector,
+        let (pref, rref) = match (&self.refs.cartesian, &self.refs.joint) {
+            (Some(c), _) => (c.position, c.orientation),
+            (None, Some(j)) => {
+                let pose = self.plant.tip_pose_at(j.q.as_slice());
+                (pose.translation.vector, Some(pose.rotation))
+            }
+            (None, None) => {
+                let pose = self.plant.tip_pose_at(&self.q0);
+                (pose.translation.vector, Some(pose.rotation))
+            }
         };
         let tr = l.tipref();
+        let rot = rref.map_or([f64::NAN; 4], |r| [r.w, r.i, r.j, r.k]);
         let row = &mut self.row;
         row[tr..tr + 3].copy_from_slice(&[pref.x, pref.y, pref.z]);
+        row[l.tipref_rot()..l.tipref_rot() + 4].copy_from_slice(&rot);
         row[l.u()..l.u() + n].copy_from_slice(&self.command);
         row[l.ua()..l.ua() + n].copy_from_slice(&self.applied);
         self.plant.joint_torques(&self.held, &mut self.tau);
