@@ -1,7 +1,10 @@
 //! Each control law checked against an independent computation: finite
 //! differences of the potential (Li–Han), forward dynamics (computed torque,
-//! operational space), the Jacobian (resolved rate), the motor's forward
-//! model (adapter), a closed-form AR plant (Koivo–Guo), and the typed errors.
+//! operational space incl. full pose and the null-space projection on a
+//! redundant task), the Jacobian (resolved rate, position and pose), the
+//! motor's forward and inverse model (adapter), a closed-form AR plant
+//! (Koivo–Guo), the SISO law against the block law's two R readings, and the
+//! typed errors.
 #![allow(clippy::needless_range_loop)]
 
 use armctl_control::*;
@@ -729,4 +732,211 @@ fn voltage_adapter_reports_the_applied_torque_through_its_own_inverse() {
     assert!(
         (motor.torque_for_voltage(v0, qd0, qdd0, both) - motor.joint_torque(v0, qd0, qdd0)).abs() < 1e-12
     );
+}
+
+/// World-aligned 6×n tip Jacobian (rows [v; ω]).
+fn jacobian(model: &Model, q: &[f64]) -> nalgebra::DMatrix<f64> {
+    let mut d = model.data();
+    let j = dynamics::frame_jacobian(
+        model,
+        &mut d,
+        q,
+        model.tip(),
+        dynamics::ReferenceFrame::WorldAligned,
+    )
+    .unwrap();
+    nalgebra::DMatrix::from_fn(6, q.len(), |r, c| j[(r, c)])
+}
+
+/// J̇ q̇ by central differences of J along q(t) = q + t q̇ — independent of
+/// `dynamics::jacobian_dot_times_qd`, which the controllers use.
+fn jdot_qd_fd(model: &Model, q: &[f64], qd: &[f64]) -> nalgebra::DVector<f64> {
+    let h = 1e-6;
+    let qp: Vec<f64> = q.iter().zip(qd).map(|(a, b)| a + h * b).collect();
+    let qm: Vec<f64> = q.iter().zip(qd).map(|(a, b)| a - h * b).collect();
+    (jacobian(model, &qp) - jacobian(model, &qm)) / (2.0 * h) * DVector::from_column_slice(qd)
+}
+
+/// Forward dynamics through ABA.
+fn qdd_of(model: &Model, q: &[f64], qd: &[f64], tau: &[f64]) -> DVector<f64> {
+    let mut d = model.data();
+    dynamics::aba(model, &mut d, q, qd, tau).unwrap().clone()
+}
+
+/// Independent rotation-vector error log(R R_dᵀ) from rotation matrices.
+fn rotation_error(r: &nalgebra::Rotation3<f64>, rd: &nalgebra::Rotation3<f64>) -> Vector3<f64> {
+    (r * rd.transpose()).scaled_axis()
+}
+
+fn pose_target() -> CartesianSample {
+    let mut xd = CartesianSample::at_rest(Vector3::new(0.45, 0.1, 0.3));
+    xd.velocity = Vector3::new(0.1, -0.05, 0.02);
+    xd.acceleration = Vector3::new(0.3, 0.2, -0.4);
+    xd.orientation = Some(UnitQuaternion::from_euler_angles(0.3, -0.2, 1.0));
+    xd.angular_velocity = Vector3::new(0.2, -0.1, 0.3);
+    xd.angular_acceleration = Vector3::new(-0.5, 0.4, 0.1);
+    xd
+}
+
+/// OSC, full pose, PUMA 560 (square, full-rank 6×6 J), exact model, λ = 0:
+/// the task acceleration J q̈ + J̇ q̇ with q̈ from ABA and J̇ q̇ by finite
+/// differences equals ẍ_cmd = ẍ_d + Kv (ẋ_d − ẋ) − Kp [Δp; log(R R_dᵀ)].
+#[test]
+fn operational_space_pose_imposes_the_task_acceleration_on_the_puma() {
+    let model = robots::puma560();
+    let qd = [0.3, -0.2, 0.4, 0.5, -0.3, 0.2];
+    let (kp, kv) = (60.0, 12.0);
+    let cfg = OperationalSpaceConfig {
+        period: 0.001,
+        space: TaskSpace::Pose,
+        kp,
+        kv,
+        damping: 0.0,
+        null_damping: 0.0,
+        tip: None,
+    };
+    let mut c = OperationalSpace::new(model.clone(), cfg).unwrap();
+    let xd = pose_target();
+    let mut tau = [0.0; 6];
+    c.step(&meas(&Q6, &qd), &cart(xd), &mut tau).unwrap();
+    let qdd = qdd_of(&model, &Q6, &qd, &tau);
+    let jac = jacobian(&model, &Q6);
+    assert!(
+        jac.clone().svd(false, false).singular_values.min() > 0.05,
+        "non-singular pose"
+    );
+    let xddot = &jac * &qdd + jdot_qd_fd(&model, &Q6, &qd);
+    let xdot = &jac * DVector::from_column_slice(&qd);
+    let pose = tip_pose(&model, &Q6);
+    let dp = pose.translation.vector - xd.position;
+    let phi = rotation_error(
+        &pose.rotation.to_rotation_matrix(),
+        &xd.orientation.unwrap().to_rotation_matrix(),
+    );
+    for r in 0..6 {
+        let (acc_d, vel_d, e) = if r < 3 {
+            (xd.acceleration[r], xd.velocity[r], dp[r])
+        } else {
+            (
+                xd.angular_acceleration[r - 3],
+                xd.angular_velocity[r - 3],
+                phi[r - 3],
+            )
+        };
+        let want = acc_d + kv * (vel_d - xdot[r]) - kp * e;
+        assert!(
+            (xddot[r] - want).abs() < 1e-5 * (1.0 + want.abs()),
+            "task acceleration [{r}] = {} vs {want}",
+            xddot[r]
+        );
+    }
+}
+
+/// OSC null space on a redundant task (PUMA 560, position only: 3 task
+/// coordinates, 6 joints). With null-space damping τ₀ = −K_null q̇:
+/// (a) the task acceleration is still exactly the commanded one;
+/// (b) the extra torque equals Nᵀ τ₀ with Nᵀ = I − Jᵀ Λ J M⁻¹ built densely
+///     from CRBA and an explicit inverse (independent of the controller's
+///     Cholesky path);
+/// (c) that torque accelerates only the null space: J M⁻¹ (Nᵀ τ₀) = 0, while
+///     it does move the joints (it is not zero).
+#[test]
+fn operational_space_null_space_projection_on_a_redundant_task() {
+    let model = robots::puma560();
+    let qd = [0.3, -0.2, 0.4, 0.5, -0.3, 0.2];
+    let (kp, kv, k_null) = (60.0, 12.0, 0.8);
+    let cfg = |null_damping| OperationalSpaceConfig {
+        period: 0.001,
+        space: TaskSpace::Position,
+        kp,
+        kv,
+        damping: 0.0,
+        null_damping,
+        tip: None,
+    };
+    let mut with_null = OperationalSpace::new(model.clone(), cfg(k_null)).unwrap();
+    let mut without = OperationalSpace::new(model.clone(), cfg(0.0)).unwrap();
+    let xd = CartesianSample {
+        orientation: None,
+        angular_velocity: Vector3::zeros(),
+        angular_acceleration: Vector3::zeros(),
+        ..pose_target()
+    };
+    let (mut tau, mut tau0) = ([0.0; 6], [0.0; 6]);
+    with_null.step(&meas(&Q6, &qd), &cart(xd), &mut tau).unwrap();
+    without.step(&meas(&Q6, &qd), &cart(xd), &mut tau0).unwrap();
+
+    // (a)
+    let qdd = qdd_of(&model, &Q6, &qd, &tau);
+    let jac = jacobian(&model, &Q6).rows(0, 3).into_owned();
+    let xddot = &jac * &qdd + jdot_qd_fd(&model, &Q6, &qd).rows(0, 3);
+    let xdot = &jac * DVector::from_column_slice(&qd);
+    let x = tip_pose(&model, &Q6).translation.vector;
+    for r in 0..3 {
+        let want = xd.acceleration[r] + kv * (xd.velocity[r] - xdot[r]) - kp * (x[r] - xd.position[r]);
+        assert!(
+            (xddot[r] - want).abs() < 1e-5 * (1.0 + want.abs()),
+            "task acceleration [{r}] = {} vs {want}",
+            xddot[r]
+        );
+    }
+    // (b)
+    let mut d = model.data();
+    let mass = dynamics::crba(&model, &mut d, &Q6).unwrap().clone();
+    let minv = mass.try_inverse().unwrap();
+    let lambda = (&jac * &minv * jac.transpose()).try_inverse().unwrap();
+    let nt = nalgebra::DMatrix::<f64>::identity(6, 6) - jac.transpose() * &lambda * &jac * &minv;
+    let tau_null_want = &nt * (-k_null * DVector::from_column_slice(&qd));
+    let tau_null = DVector::from_column_slice(&tau) - DVector::from_column_slice(&tau0);
+    assert_close(
+        tau_null.as_slice(),
+        tau_null_want.as_slice(),
+        1e-9,
+        "τ − τ(K_null = 0) vs Nᵀ τ₀",
+    );
+    assert!(tau_null.norm() > 1e-3 * k_null * DVector::from_column_slice(&qd).norm());
+    // (c)
+    let task_part = &jac * (&minv * &tau_null);
+    assert!(
+        task_part.norm() < 1e-9 * (1.0 + (&minv * &tau_null).norm()),
+        "J M⁻¹ Nᵀ τ₀ = {task_part}"
+    );
+}
+
+/// Resolved rate, full pose, PUMA 560, λ = 0: J q̇_r = [v_d; ω_d] − K_x
+/// [Δp; log(R R_dᵀ)] with the orientation error computed independently.
+#[test]
+fn resolved_rate_pose_reproduces_the_task_velocity_on_the_puma() {
+    let model = robots::puma560();
+    let kx = 3.0;
+    let cfg = ResolvedRateConfig {
+        period: 0.001,
+        space: TaskSpace::Pose,
+        task_gain: kx,
+        damping: 0.0,
+        kp: vec![0.0; 6],
+        kv: vec![1.0; 6],
+        gravity: false,
+        tip: None,
+    };
+    let mut c = ResolvedRate::new(model.clone(), cfg).unwrap();
+    let xd = pose_target();
+    let mut tau = [0.0; 6];
+    c.step(&meas(&Q6, &[0.0; 6]), &cart(xd), &mut tau).unwrap();
+    let qdr = DVector::from_column_slice(c.joint_velocity_reference());
+    assert_close(&tau, qdr.as_slice(), 1e-12, "τ = Kv q̇_r");
+    let v = jacobian(&model, &Q6) * qdr;
+    let pose = tip_pose(&model, &Q6);
+    let dp = pose.translation.vector - xd.position;
+    let phi = rotation_error(
+        &pose.rotation.to_rotation_matrix(),
+        &xd.orientation.unwrap().to_rotation_matrix(),
+    );
+    let mut want = [0.0; 6];
+    for r in 0..3 {
+        want[r] = xd.velocity[r] - kx * dp[r];
+        want[r + 3] = xd.angular_velocity[r] - kx * phi[r];
+    }
+    assert!(phi.norm() > 0.1, "a real orientation error: {phi}");
+    assert_close(v.as_slice(), &want, 1e-9, "J q̇_r (pose)");
 }
