@@ -940,3 +940,61 @@ fn resolved_rate_pose_reproduces_the_task_velocity_on_the_puma() {
     assert!(phi.norm() > 0.1, "a real orientation error: {phi}");
     assert_close(v.as_slice(), &want, 1e-9, "J q̇_r (pose)");
 }
+
+/// At an exact kinematic singularity (li_han_3dof stretched, q₃ = −π/2:
+/// J has rank 2, smallest singular value < 1e-12) with zero damping,
+/// resolved rate and operational space report `DegenerateLaw` rather than
+/// an astronomically large or non-finite command; with damping both give
+/// moderate torques at the same state.
+#[test]
+fn task_space_baselines_refuse_an_exactly_singular_jacobian_without_damping() {
+    let model = robots::li_han_3dof();
+    let q = [0.3, 0.4, -std::f64::consts::FRAC_PI_2];
+    let svd = jacobian(&model, &q).rows(0, 3).into_owned().svd(false, false);
+    assert!(svd.singular_values.min() < 1e-12, "{:?}", svd.singular_values);
+    let x = tip_pose(&model, &q).translation.vector;
+    let target = CartesianSample::at_rest(x + Vector3::new(0.05, -0.02, 0.03));
+    for damping in [0.0, 0.05] {
+        let mut rr = ResolvedRate::new(
+            model.clone(),
+            ResolvedRateConfig {
+                period: 0.001,
+                space: TaskSpace::Position,
+                task_gain: 4.0,
+                damping,
+                kp: vec![50.0; 3],
+                kv: vec![5.0; 3],
+                gravity: true,
+                tip: None,
+            },
+        )
+        .unwrap();
+        let mut osc = OperationalSpace::new(
+            model.clone(),
+            OperationalSpaceConfig {
+                period: 0.001,
+                space: TaskSpace::Position,
+                kp: 80.0,
+                kv: 15.0,
+                damping: damping * damping,
+                null_damping: 0.0,
+                tip: None,
+            },
+        )
+        .unwrap();
+        let mut tau = [0.0; 3];
+        let m = meas(&q, &[0.0; 3]);
+        for (name, c) in [("rmrc", &mut rr as &mut dyn Controller), ("osc", &mut osc)] {
+            let out = c.step(&m, &cart(target), &mut tau);
+            if damping == 0.0 {
+                assert!(
+                    matches!(out, Err(ControlError::DegenerateLaw { .. })),
+                    "{name}: {out:?}, τ = {tau:?}"
+                );
+            } else {
+                out.unwrap();
+                assert!(tau.iter().all(|t| t.abs() < 1e4), "{name}: τ = {tau:?}");
+            }
+        }
+    }
+}
