@@ -332,7 +332,10 @@ pub struct OperationalSpaceConfig {
     pub kp: f64,
     /// Task damping Kv (1/s).
     pub kv: f64,
-    /// Damping λ² added to Λ⁻¹ = J M⁻¹ Jᵀ before inversion (near singularities).
+    /// Damping added to the diagonal of Λ⁻¹ = J M⁻¹ Jᵀ before inversion
+    /// (near singularities), ≥ 0. This value *is* λ² (units of J M⁻¹ Jᵀ:
+    /// 1/kg on position rows) — unlike [`ResolvedRateConfig::damping`],
+    /// which is λ and is squared inside.
     pub damping: f64,
     /// Null-space joint damping τ₀ = −K_null q̇ (redundant arms), projected by Nᵀ.
     pub null_damping: f64,
