@@ -1,7 +1,7 @@
 //! Scenarios: a TOML file describing robot, plant, controller, reference and
 //! run settings ([`schema`]), loaded with precise errors ([`load`]),
-//! validated and built into runnable parts ([`build`]), and run into a log
-//! and a summary ([`run`]). `docs/scenarios.md` documents every key.
+//! validated and built into runnable parts ([`build()`]), and run into a log
+//! and a summary ([`run()`]). `docs/scenarios.md` documents every key.
 
 pub mod build;
 pub mod run;

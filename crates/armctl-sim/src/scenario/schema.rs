@@ -298,7 +298,7 @@ pub struct StcSpec {
     /// `error` or `zero_command` at 0/0.
     #[serde(default)]
     pub on_degenerate: Option<String>,
-    /// MIMO joint groups (0-based); default [[0,1,2],[3,4,5]].
+    /// MIMO joint groups (0-based); default `[[0,1,2],[3,4,5]]`.
     #[serde(default)]
     pub groups: Option<Vec<Vec<usize>>>,
     /// MIMO input weight R: `group_frobenius_squared` (default), `per_joint_squared`, `constant`.
