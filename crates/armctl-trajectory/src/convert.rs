@@ -46,7 +46,8 @@ pub struct ConversionOptions {
     pub orientation: OrientationMode,
     /// Joint-limit handling.
     pub limits: LimitPolicy,
-    /// IK settings (restarts are used only for the first sample).
+    /// IK settings (global restarts are used only for the first sample; later
+    /// samples use at least the local restarts of [`IkOptions::path_following`]).
     pub ik: IkOptions,
 }
 
@@ -210,6 +211,9 @@ pub fn cartesian_to_joint(
         };
         if k == 1 {
             ik_opts.restarts = 0;
+            ik_opts.local_restarts = ik_opts
+                .local_restarts
+                .max(IkOptions::path_following().local_restarts);
             ik_opts.enforce_limits = options.limits == LimitPolicy::Enforce;
             solver.set_options(ik_opts);
         }

@@ -20,6 +20,10 @@ use crate::error::{IkError, IkErrorKind, TrajectoryError};
 use armctl_dynamics::{frame_pose_jacobian, frame_position_jacobian, FrameId, Model};
 use nalgebra::{DVector, Isometry3, Matrix6, Matrix6xX, UnitQuaternion, Vector3, Vector6};
 
+/// An undamped step up to this multiple of `max_step` is taken (scaled down
+/// to `max_step`); a longer one gets the singular-value damping.
+const TRUST_FACTOR: f64 = 20.0;
+
 /// What the IK should reach.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum IkTarget {
@@ -70,6 +74,14 @@ pub struct IkOptions {
     pub max_step: f64,
     /// Project onto the joint limits after every step.
     pub enforce_limits: bool,
+    /// Attempts from the seed perturbed by up to ±`local_perturbation`
+    /// (uniform, per joint) after the seed itself fails and before any
+    /// global restart. They stay on the seed's branch while moving off a
+    /// singular configuration where the Jacobian cannot see the error (a hand
+    /// on a base axis that has to turn about it).
+    pub local_restarts: usize,
+    /// Size of the local perturbation (rad or m).
+    pub local_perturbation: f64,
 }
 
 impl Default for IkOptions {
@@ -84,15 +96,19 @@ impl Default for IkOptions {
             max_damping: 0.05,
             max_step: 0.5,
             enforce_limits: true,
+            local_restarts: 0,
+            local_perturbation: 0.05,
         }
     }
 }
 
 impl IkOptions {
-    /// Defaults for following a path from a warm start: no restarts.
+    /// Defaults for following a path from a warm start: no global restarts
+    /// (they could jump branch), 4 local restarts.
     pub fn path_following() -> Self {
         IkOptions {
             restarts: 0,
+            local_restarts: 4,
             ..IkOptions::default()
         }
     }
@@ -155,6 +171,13 @@ impl IkSolver {
             ("max_step", options.max_step),
         ] {
             crate::error::positive(what, x)?;
+        }
+        if !(options.local_perturbation.is_finite() && options.local_perturbation >= 0.0) {
+            return Err(TrajectoryError::OutOfRange {
+                what: "local_perturbation",
+                value: options.local_perturbation,
+                expected: "finite and non-negative",
+            });
         }
         if !(options.max_damping.is_finite() && options.max_damping >= 0.0) {
             return Err(TrajectoryError::OutOfRange {
@@ -219,9 +242,15 @@ impl IkSolver {
         let mut iterations = 0;
         let mut best_cost = f64::INFINITY;
         let mut best_eval = None;
-        for attempt in 0..=self.options.restarts {
+        let local = self.options.local_restarts;
+        for attempt in 0..=local + self.options.restarts {
             if attempt == 0 {
                 self.q.copy_from_slice(seed);
+            } else if attempt <= local {
+                for (j, x) in self.q.iter_mut().enumerate() {
+                    let u = 2.0 * next_uniform(&mut self.rng) - 1.0;
+                    *x = seed[j] + self.options.local_perturbation * u;
+                }
             } else {
                 self.random_configuration();
             }
@@ -343,7 +372,7 @@ impl IkSolver {
             // few iterations; one that has stalled (a local minimum, a limit)
             // is better restarted.
             if its % 15 == 0 {
-                if ev.cost > 0.5 * checkpoint && self.options.restarts > 0 {
+                if ev.cost > 0.5 * checkpoint && self.options.restarts + self.options.local_restarts > 0 {
                     break;
                 }
                 checkpoint = ev.cost;
@@ -393,7 +422,7 @@ impl IkSolver {
     /// singular-value damping added. False if neither can be computed.
     fn compute_step(&mut self, rows: usize, e: &Vector6<f64>, mu: f64) -> bool {
         let (gram, small) = self.gram(rows);
-        if self.step(&gram, small, rows, e, mu) && self.dq.amax() <= self.options.max_step {
+        if self.step(&gram, small, rows, e, mu) && self.dq.amax() <= TRUST_FACTOR * self.options.max_step {
             return true;
         }
         let lambda2 = adaptive_damping(

@@ -196,19 +196,18 @@ fn li_han_triangle_singularity_on_side_three() {
         r.min_singular_value,
         starts[2]
     );
-    // Away from the third vertex the joint path is continuous; next to it
-    // q1 must turn 90° with the hand on the axis, which the report shows as
-    // IK failures (and a large joint step) right after the vertex only.
+    // Away from the third vertex the joint path is continuous. At the vertex
+    // the hand is at rest on the base axis and q1 must turn from 90° (side
+    // 2) to 0° (side 3): the IK does it in one sample, which the report
+    // shows as the largest joint step — a quarter turn of joint 1 there.
     assert_continuous("triangle", &out, |t| (t - starts[2]).abs() < 0.6);
-    for f in &r.ik_failures {
-        assert!(
-            f.time >= starts[2] && f.time < starts[2] + 0.6,
-            "IK failure at t = {}",
-            f.time
-        );
-        assert!(f.position_residual < 5e-3);
-    }
-    assert!(r.max_joint_step.1 == 0 && (r.max_joint_step.2 - starts[2]).abs() < 0.6);
+    // (the local restarts of the IK move it off the axis so it can turn q1)
+    assert!(r.ik_failures.is_empty(), "{:?}", r.ik_failures.first());
+    assert!(r.max_position_residual < 1e-9);
+    let (step, joint, at) = r.max_joint_step;
+    assert_eq!(joint, 0);
+    assert!((step - std::f64::consts::FRAC_PI_2).abs() < 1e-3, "step {step}");
+    assert!((at - starts[2]).abs() < 0.02, "at {at} vs {}", starts[2]);
 }
 
 #[test]
