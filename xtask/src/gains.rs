@@ -17,7 +17,9 @@
 //!   with ω = 20 rad/s, ζ = 1 (critically damped, each joint alone).
 //! * Computed torque (1/s², 1/s): `kp = ω²`, `kv = 2 ζ ω`, same ω, ζ.
 //!
-//! `M_ii` includes the reflected rotor inertia G²Jm when the plant has it.
+//! `M_ii` includes the reflected rotor inertia G²Jm when the plant has it
+//! (PUMA 560: RTB drive data; Stanford: the `stanford` motor preset of
+//! `armctl-sim`).
 
 use armctl_dynamics::{crba, frame_position_jacobian, Model};
 
@@ -103,12 +105,16 @@ pub fn scenario_gains() -> Result<Vec<ScenarioGain>, String> {
         .map(|d| d.reflected_inertia())
         .collect();
     let stanford = robots::stanford();
+    let stanford_arm: Vec<f64> = armctl_sim::drive::presets::stanford()
+        .iter()
+        .map(|m| m.rotor_inertia * m.gear_ratio * m.gear_ratio)
+        .collect();
     let qs = [0.0, 0.0, 0.6, 0.0, 0.0, 0.0];
     let kd3_const = r(li_han_damping(&lh3, &q3, &[], 300.0)?);
     let kd3_18 = r(li_han_damping(&lh3, &q3, &[], beta18)?);
     let (kp3, kv3) = joint_pd(&lh3, &q3, &[])?;
     let (kpp, kvp) = joint_pd(&puma, &q6, &arm)?;
-    let (kps, kvs) = joint_pd(&stanford, &qs, &[])?;
+    let (kps, kvs) = joint_pd(&stanford, &qs, &stanford_arm)?;
     let (ct_kp, ct_kv) = computed_torque();
     let mut out = Vec::new();
     for f in [
