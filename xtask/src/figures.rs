@@ -47,12 +47,22 @@ pub fn parameters(title: &str, run: &Run) -> Option<Figure> {
     }
     let t = scenarios::times(&run.log);
     let mut fig = Figure::new(title, "time (s)");
+    // At most 6 lines per panel, so every legend fits (block MIMO has 18 Â₂ entries).
+    const PER_PANEL: usize = 6;
     for (kind, series) in &groups {
-        let mut panel = Panel::new(format!("{kind} estimate")).title(kind.clone());
-        for (name, y) in series {
-            panel = panel.series(Series::new(name.clone(), t.clone(), y.clone()));
+        let chunks: Vec<_> = series.chunks(PER_PANEL).collect();
+        for (c, chunk) in chunks.iter().enumerate() {
+            let title = if chunks.len() > 1 {
+                format!("{kind} ({} of {})", c + 1, chunks.len())
+            } else {
+                kind.clone()
+            };
+            let mut panel = Panel::new(format!("{kind} estimate")).title(title);
+            for (name, y) in chunk.iter() {
+                panel = panel.series(Series::new(name.clone(), t.clone(), y.clone()));
+            }
+            fig = fig.panel(panel);
         }
-        fig = fig.panel(panel);
     }
     Some(fig)
 }

@@ -172,7 +172,16 @@ pub fn parameter_groups(log: &Log) -> Vec<ParameterGroup> {
                 .trim_start_matches("joint")
                 .parse::<usize>()
                 .map_or(who.to_string(), |j| format!("joint {}", j + 1));
-            format!("{idx}{}", &kind[kind_key.len()..])
+            // `a2[3]` (block MIMO: the entry multiplying joint 4's v(k−2)) → `, v4`.
+            let rest = &kind[kind_key.len()..];
+            match rest
+                .trim_start_matches('[')
+                .trim_end_matches(']')
+                .parse::<usize>()
+            {
+                Ok(col) if !rest.is_empty() => format!("{idx}, v{}", col + 1),
+                _ => format!("{idx}{rest}"),
+            }
         };
         let series = log.column(base + i);
         match groups.iter_mut().find(|(k, _)| *k == kind_key) {

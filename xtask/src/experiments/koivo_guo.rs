@@ -138,7 +138,11 @@ fn tracking_figures(out: &mut Outcome, run: &Run, what: &str) {
     if let Some(f) = figures::parameters(&format!("{what}: estimated parameters"), run) {
         out.figures.push(figures::out(
             "parameters",
-            format!("{what}: the estimates θ̂ = (â², b̂⁰, b̂¹, ĥ) of every joint's model (22)"),
+            if run.log.parameter_names().iter().any(|n| n.contains('[')) {
+                format!("{what}: the estimates of the block model (26): each joint's row of Â₂ (its coefficients on the group's v(k−2), labelled v1…v6), b̂⁰, b̂¹, ĥ")
+            } else {
+                format!("{what}: the estimates θ̂ = (â², b̂⁰, b̂¹, ĥ) of every joint's model (22)")
+            },
             f,
         ));
     }
