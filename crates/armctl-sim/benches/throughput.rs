@@ -80,27 +80,41 @@ fn free_plant(model: Model) -> RigidBodyPlant {
 }
 
 fn step_overhead(c: &mut Criterion) {
+    // 100 consecutive RK4 steps of the free arm from a fixed start, against
+    // 4 ABA calls at each of the 100 states that trajectory visits (same
+    // states, same work for the kernel; the difference is the plant's own).
+    const STEPS: usize = 100;
     for (name, model) in [
         ("puma560", robots::puma560()),
         ("ur5", Model::from_urdf_file(ur5_path()).unwrap()),
     ] {
         let n = model.nv();
-        let q: Vec<f64> = (0..n).map(|i| 0.3 + 0.1 * i as f64).collect();
-        let qd: Vec<f64> = (0..n).map(|i| 0.2 - 0.05 * i as f64).collect();
+        let q0: Vec<f64> = (0..n).map(|i| 0.3 + 0.1 * i as f64).collect();
+        let qd0: Vec<f64> = (0..n).map(|i| 0.2 - 0.05 * i as f64).collect();
         let tau: Vec<f64> = (0..n).map(|i| 1.0 - 0.3 * i as f64).collect();
         let mut plant = free_plant(model.clone());
-        c.bench_function(&format!("plant_rk4_step/{name}"), |b| {
+        plant.set_state(0.0, &q0, &qd0).unwrap();
+        let mut states = Vec::with_capacity(STEPS);
+        for _ in 0..STEPS {
+            states.push((plant.q().to_vec(), plant.qd().to_vec()));
+            plant.step(&tau, 0.0025).unwrap();
+        }
+        c.bench_function(&format!("plant_rk4_100_steps/{name}"), |b| {
             b.iter(|| {
-                plant.set_state(0.0, &q, &qd).unwrap();
-                plant.step(black_box(&tau), 0.0025).unwrap();
+                plant.set_state(0.0, &q0, &qd0).unwrap();
+                for _ in 0..STEPS {
+                    plant.step(black_box(&tau), 0.0025).unwrap();
+                }
                 black_box(plant.q()[0])
             })
         });
         let mut data = model.data();
-        c.bench_function(&format!("aba_x4/{name}"), |b| {
+        c.bench_function(&format!("aba_x4_100_states/{name}"), |b| {
             b.iter(|| {
-                for _ in 0..4 {
-                    black_box(aba(&model, &mut data, black_box(&q), &qd, &tau).unwrap()[0]);
+                for (q, qd) in &states {
+                    for _ in 0..4 {
+                        black_box(aba(&model, &mut data, black_box(q), qd, &tau).unwrap()[0]);
+                    }
                 }
             })
         });
