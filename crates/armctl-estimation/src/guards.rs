@@ -31,12 +31,11 @@ pub enum Forgetting {
 /// When the forgetting step would push tr P(k) above the ceiling, the
 /// effective forgetting factor is raised towards 1 just enough to land on the
 /// ceiling (and to 1 if the measurement update alone already exceeds it):
-/// "forget only while there is room": P(k) = [P − ggᵀ/(μ + r)]/μ_eff
-/// (g = P(k−1)φ, r = φᵀg), μ_eff ∈ [μ, 1] reported in
+/// "forget only while there is room". The step is then an exact RLS update,
+/// Koivo–Guo (11)–(12), with the forgetting factor μ_eff ∈ [μ, 1] for which
+/// tr P(k) = ceiling (the positive root of a quadratic; docs/estimation.md),
+/// reported in
 /// [`UpdateReport::effective_forgetting`](crate::UpdateReport::effective_forgetting).
-/// This is the μ-RLS information matrix scaled by μ_eff/μ, so the θ̂ step
-/// is the μ-RLS step times μ/μ_eff ∈ [μ, 1] — close to, but not exactly, an
-/// RLS update with forgetting factor μ_eff (docs/estimation.md).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
 pub enum TraceCeiling {

@@ -147,22 +147,47 @@ pub(crate) fn plan(
             // divisions on the common path (they dominate the latency at p = 4).
             let inv_den = 1.0 / (mu + r);
             let tr_minus = trace - gg * inv_den;
-            let (mu_eff, scale, kscale, ceiling_active) = if tr_minus > ceiling * mu {
-                let mu_eff = (tr_minus / ceiling).min(1.0);
+            if tr_minus > ceiling * mu {
+                // Trace ceiling: an exact RLS step with the forgetting factor
+                // μ_eff ∈ (μ, 1] for which tr P(k) = C, i.e.
+                // tr[P − ggᵀ/(μ_eff + r)]/μ_eff = C ⇔
+                // C μ_eff² + (C r − T) μ_eff + (‖g‖² − r T) = 0, whose
+                // constant term is ≤ 0 (‖Pφ‖² ≤ λ_max φᵀPφ ≤ T r): one
+                // positive root, taken in the cancellation-free form.
+                let (a, b, c) = (ceiling, ceiling * r - trace, gg - r * trace);
+                let disc = (b * b - 4.0 * a * c).max(0.0).sqrt();
+                let root = if b <= 0.0 {
+                    (disc - b) / (2.0 * a)
+                } else {
+                    (2.0 * c) / (-b - disc)
+                };
+                // Not finite / not above μ only through rounding: fall back to 1.
+                let mu_eff = if root.is_finite() && root > mu {
+                    root.min(1.0)
+                } else {
+                    1.0
+                };
                 let scale = 1.0 / mu_eff;
-                // P(k)φ = (g − g r/den)/μ_eff = g μ / (den μ_eff)
-                (mu_eff, scale, mu * inv_den * scale, true)
-            } else {
-                (mu, 1.0 / mu, inv_den, false)
-            };
+                let inv_den = 1.0 / (mu_eff + r);
+                return Some(Plan {
+                    alpha0: mu_eff,
+                    scale,
+                    extra: 0.0,
+                    coef: scale * inv_den,
+                    kscale: inv_den,
+                    mu_eff,
+                    ceiling_active: true,
+                });
+            }
+            let scale = 1.0 / mu;
             Some(Plan {
                 alpha0: mu,
                 scale,
                 extra: 0.0,
                 coef: scale * inv_den,
-                kscale,
-                mu_eff,
-                ceiling_active,
+                kscale: inv_den,
+                mu_eff: mu,
+                ceiling_active: false,
             })
         }
         Forgetting::Directional => {
