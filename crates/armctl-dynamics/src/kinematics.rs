@@ -86,18 +86,28 @@ pub fn frame_position(m: &Model, d: &Data, frame: FrameId) -> Result<Vector3<f64
 /// Writes the world-aligned Jacobian of `frame` (after `fk_pass`).
 fn fill_jacobian_world(m: &Model, d: &mut Data, frame: FrameId) -> Se3 {
     let of = frame_world(m, d, frame);
-    d.jacobian.fill(0.0);
+    // Column-major 6×n storage written in place: nalgebra's column views and
+    // `copy_from` cost more than the arithmetic here.
+    let jac = d.jacobian.as_mut_slice();
+    jac.fill(0.0);
     let mut j = m.frame_se3[frame].0;
     while j != NO_PARENT {
         let jm = &m.jm[j];
         let o = &d.o_m_i[j];
         let z = jm.axis.rotated(&o.r);
-        let mut col = d.jacobian.column_mut(j);
+        let Some(col) = jac.get_mut(6 * j..6 * j + 6) else {
+            break; // unreachable: joint indices are < nv
+        };
         if jm.prismatic {
-            col.fixed_rows_mut::<3>(0).copy_from(&z);
+            col[..3].copy_from_slice(z.as_slice());
         } else {
-            col.fixed_rows_mut::<3>(0).copy_from(&z.cross(&(of.p - o.p)));
-            col.fixed_rows_mut::<3>(3).copy_from(&z);
+            let r = of.p - o.p;
+            col[0] = z.y * r.z - z.z * r.y;
+            col[1] = z.z * r.x - z.x * r.z;
+            col[2] = z.x * r.y - z.y * r.x;
+            col[3] = z.x;
+            col[4] = z.y;
+            col[5] = z.z;
         }
         j = jm.parent;
     }

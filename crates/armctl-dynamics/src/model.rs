@@ -7,7 +7,7 @@ use nalgebra::{Isometry3, Matrix3, Quaternion, Unit, UnitQuaternion, Vector3};
 
 use crate::data::Data;
 use crate::error::ModelError;
-use crate::spatial::{BodyInertia, Force, Motion, Se3};
+use crate::spatial::{mat3_mul, mat3_vec, BodyInertia, Force, Motion, Se3};
 
 /// Index of a movable joint / the body it carries (0-based, depth-first order).
 pub type JointIndex = usize;
@@ -317,27 +317,26 @@ fn rodrigues(a: &Vector3<f64>, s: f64, c: f64) -> Matrix3<f64> {
     )
 }
 
-/// `r · R(axis, q)`: for aligned axes only two columns of `r` mix.
+/// `r · R(axis, q)`: for aligned axes only two columns of `r` mix
+/// (6 multiplications per column pair, on the column arrays directly).
 #[inline(always)]
 pub(crate) fn rotate_by_joint(r: &Matrix3<f64>, axis: Axis, s: f64, c: f64) -> Matrix3<f64> {
-    match axis {
-        Axis::Z => {
-            let c0 = r.column(0) * c + r.column(1) * s;
-            let c1 = r.column(1) * c - r.column(0) * s;
-            Matrix3::from_columns(&[c0, c1, r.column(2).into_owned()])
-        }
-        Axis::Y => {
-            let c0 = r.column(0) * c - r.column(2) * s;
-            let c2 = r.column(0) * s + r.column(2) * c;
-            Matrix3::from_columns(&[c0, r.column(1).into_owned(), c2])
-        }
-        Axis::X => {
-            let c1 = r.column(1) * c + r.column(2) * s;
-            let c2 = r.column(2) * c - r.column(1) * s;
-            Matrix3::from_columns(&[r.column(0).into_owned(), c1, c2])
-        }
-        Axis::General(a) => r * rodrigues(&a, s, c),
+    #[inline(always)]
+    fn mix(a: &[f64; 3], b: &[f64; 3], ca: f64, cb: f64) -> [f64; 3] {
+        [
+            a[0] * ca + b[0] * cb,
+            a[1] * ca + b[1] * cb,
+            a[2] * ca + b[2] * cb,
+        ]
     }
+    let [r0, r1, r2] = &r.data.0;
+    let cols = match axis {
+        Axis::Z => [mix(r0, r1, c, s), mix(r1, r0, c, -s), *r2],
+        Axis::Y => [mix(r0, r2, c, -s), *r1, mix(r0, r2, s, c)],
+        Axis::X => [*r0, mix(r1, r2, c, s), mix(r2, r1, c, -s)],
+        Axis::General(a) => return crate::spatial::mat3_mul(r, &rodrigues(&a, s, c)),
+    };
+    Matrix3::from_array_storage(nalgebra::ArrayStorage(cols))
 }
 
 /// `p ⊗ (cos q/2, sin q/2 · axis)`, expanded for the aligned axes.
@@ -399,23 +398,27 @@ impl JointModel {
     /// and the joint rotation only mixes two columns.
     #[inline(always)]
     pub(crate) fn world_transform(&self, parent: &Se3, q: f64) -> Se3 {
-        let base_r = if self.place_identity {
-            parent.r
-        } else {
-            parent.r * self.placement.r
-        };
-        let p0 = parent.p + parent.r * self.placement.p;
+        let p0 = parent.p + mat3_vec(&parent.r, &self.placement.p);
         if self.prismatic {
+            let base_r = if self.place_identity {
+                parent.r
+            } else {
+                mat3_mul(&parent.r, &self.placement.r)
+            };
             return Se3 {
                 r: base_r,
                 p: p0 + self.axis.rotated(&base_r) * q,
             };
         }
         let (s, c) = crate::trig::sin_cos(q);
-        Se3 {
-            r: rotate_by_joint(&base_r, self.axis, s, c),
-            p: p0,
-        }
+        let r = if self.place_identity {
+            rotate_by_joint(&parent.r, self.axis, s, c)
+        } else {
+            // placement · R(q) does not depend on the parent, so it is off the
+            // parent → child dependency chain; one product stays on it.
+            mat3_mul(&parent.r, &rotate_by_joint(&self.placement.r, self.axis, s, c))
+        };
+        Se3 { r, p: p0 }
     }
 
     /// `worldMchild(q)` as (unit quaternion, translation) from the parent's —

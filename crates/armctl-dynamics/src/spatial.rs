@@ -13,6 +13,37 @@ pub(crate) fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
 }
 
+/// `a · b` for 3×3 matrices, written out on the column arrays: nalgebra's
+/// generic product goes through iterator adaptors that the optimiser does
+/// not fully flatten (≈ 2× the instructions of the 27 multiply-adds).
+#[inline(always)]
+pub(crate) fn mat3_mul(a: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f64> {
+    let b = &b.data.0;
+    Matrix3::from_array_storage(nalgebra::ArrayStorage([
+        mat3_col(a, &b[0]),
+        mat3_col(a, &b[1]),
+        mat3_col(a, &b[2]),
+    ]))
+}
+
+/// `a · v` for a 3×3 matrix and a 3-vector given as an array.
+#[inline(always)]
+pub(crate) fn mat3_col(a: &Matrix3<f64>, v: &[f64; 3]) -> [f64; 3] {
+    let a = &a.data.0;
+    [
+        a[0][0] * v[0] + a[1][0] * v[1] + a[2][0] * v[2],
+        a[0][1] * v[0] + a[1][1] * v[1] + a[2][1] * v[2],
+        a[0][2] * v[0] + a[1][2] * v[1] + a[2][2] * v[2],
+    ]
+}
+
+/// `a · v` for a 3×3 matrix and a `Vector3`.
+#[inline(always)]
+pub(crate) fn mat3_vec(a: &Matrix3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    let [x, y, z] = mat3_col(a, &v.data.0[0]);
+    Vector3::new(x, y, z)
+}
+
 /// A spatial motion vector (velocity or acceleration): angular `w`, linear `v`
 /// (the linear part is the velocity of the point at the frame origin).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -149,8 +180,8 @@ impl Se3 {
     #[inline(always)]
     pub fn compose(&self, o: &Se3) -> Se3 {
         Se3 {
-            r: self.r * o.r,
-            p: self.p + self.r * o.p,
+            r: mat3_mul(&self.r, &o.r),
+            p: self.p + mat3_vec(&self.r, &o.p),
         }
     }
 
