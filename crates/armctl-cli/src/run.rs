@@ -64,6 +64,18 @@ impl Observer for ProgressBar {
     }
 }
 
+/// The directory after `--out` (shared by `run` and `sweep`).
+pub(crate) fn out_dir<'a>(it: &mut impl Iterator<Item = &'a String>) -> Result<PathBuf, CliError> {
+    it.next()
+        .map(PathBuf::from)
+        .ok_or_else(|| CliError::usage("`--out` needs a directory".into()))
+}
+
+/// The usage error for an unknown `--option` (shared by `run` and `sweep`).
+pub(crate) fn unknown_option(option: &str, usage: &str) -> CliError {
+    CliError::usage(format!("unknown option `{option}` ({usage})"))
+}
+
 struct Parsed {
     scenario: PathBuf,
     out: PathBuf,
@@ -79,21 +91,14 @@ fn parse(args: &[String]) -> Result<Parsed, CliError> {
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
-            "--out" => {
-                out =
-                    Some(PathBuf::from(it.next().ok_or_else(|| {
-                        CliError::usage("`--out` needs a directory".into())
-                    })?))
-            }
+            "--out" => out = Some(out_dir(&mut it)?),
             "--set" => sets.push(
                 it.next()
                     .ok_or_else(|| CliError::usage("`--set` needs key=value".into()))?
                     .clone(),
             ),
             "--no-plots" => plots = false,
-            s if s.starts_with("--") => {
-                return Err(CliError::usage(format!("unknown option `{s}` ({USAGE})")))
-            }
+            s if s.starts_with("--") => return Err(unknown_option(s, USAGE)),
             s if scenario.is_none() => scenario = Some(PathBuf::from(s)),
             s => return Err(CliError::usage(format!("unexpected argument `{s}` ({USAGE})"))),
         }

@@ -16,15 +16,8 @@ pub fn main(args: &[String]) -> Result<(), CliError> {
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
-            "--out" => {
-                out =
-                    Some(PathBuf::from(it.next().ok_or_else(|| {
-                        CliError::usage("`--out` needs a directory".into())
-                    })?))
-            }
-            s if s.starts_with("--") => {
-                return Err(CliError::usage(format!("unknown option `{s}` ({USAGE})")))
-            }
+            "--out" => out = Some(crate::run::out_dir(&mut it)?),
+            s if s.starts_with("--") => return Err(crate::run::unknown_option(s, USAGE)),
             s => files.push(PathBuf::from(s)),
         }
     }
