@@ -196,6 +196,10 @@ impl ModelBuilder {
                 axis: Axis::classify(&j.joint_type.axis()),
                 placement: Se3::from_isometry(&j.placement),
                 place_q: j.placement.rotation,
+                place_qa: {
+                    let a = j.joint_type.axis();
+                    j.placement.rotation.quaternion() * nalgebra::Quaternion::new(0.0, a.x, a.y, a.z)
+                },
                 place_identity: j.placement.rotation.quaternion().coords
                     == nalgebra::Vector4::new(0.0, 0.0, 0.0, 1.0)
                     || j.placement.rotation.quaternion().coords

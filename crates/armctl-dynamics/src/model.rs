@@ -351,6 +351,33 @@ pub(crate) fn quat_times_joint(p: &Quaternion<f64>, axis: Axis, s: f64, c: f64) 
     }
 }
 
+/// Hamilton product `a ⊗ b`, written out (16 multiplications).
+#[inline(always)]
+pub(crate) fn quat_mul(a: &Quaternion<f64>, b: &Quaternion<f64>) -> Quaternion<f64> {
+    let (aw, ax, ay, az) = (a.w, a.i, a.j, a.k);
+    let (bw, bx, by, bz) = (b.w, b.i, b.j, b.k);
+    Quaternion::new(
+        aw * bw - ax * bx - ay * by - az * bz,
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+    )
+}
+
+/// `q v q*` for a unit quaternion: `v + w t + u × t` with `t = 2 u × v`.
+#[inline(always)]
+pub(crate) fn quat_rotate(q: &Quaternion<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+    let tx = 2.0 * (y * v.z - z * v.y);
+    let ty = 2.0 * (z * v.x - x * v.z);
+    let tz = 2.0 * (x * v.y - y * v.x);
+    Vector3::new(
+        v.x + w * tx + (y * tz - z * ty),
+        v.y + w * ty + (z * tx - x * tz),
+        v.z + w * tz + (x * ty - y * tx),
+    )
+}
+
 /// Kernel-side description of one movable joint and the body it carries.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct JointModel {
@@ -361,6 +388,9 @@ pub(crate) struct JointModel {
     pub placement: Se3,
     /// The placement's rotation as a unit quaternion (quaternion forward kinematics).
     pub place_q: UnitQuaternion<f64>,
+    /// `place_q ⊗ (0, axis)`: with it the joint's local quaternion is a
+    /// 2-term mix `c·place_q + s·place_qa` (quaternion forward kinematics).
+    pub place_qa: Quaternion<f64>,
     /// True if the placement rotation is exactly the identity.
     pub place_identity: bool,
     /// Mass, centre of mass and inertia about it, body frame (world-frame CRBA).
@@ -430,21 +460,27 @@ impl JointModel {
         parent_p: &Vector3<f64>,
         q: f64,
     ) -> (UnitQuaternion<f64>, Vector3<f64>) {
-        let base = if self.place_identity {
-            *parent.quaternion()
-        } else {
-            parent.quaternion() * self.place_q.quaternion()
-        };
-        let p0 = parent_p + parent.transform_vector(&self.placement.p);
+        let pq = parent.quaternion();
+        let p0 = parent_p + quat_rotate(pq, &self.placement.p);
         if self.prismatic {
-            let bq = UnitQuaternion::new_unchecked(base);
-            return (bq, p0 + bq.transform_vector(&self.axis.scaled(q)));
+            let base = if self.place_identity {
+                *pq
+            } else {
+                quat_mul(pq, self.place_q.quaternion())
+            };
+            let p = p0 + quat_rotate(&base, &self.axis.scaled(q));
+            return (UnitQuaternion::new_unchecked(base), p);
         }
         let (s, c) = crate::trig::sin_cos(0.5 * q);
-        (
-            UnitQuaternion::new_unchecked(quat_times_joint(&base, self.axis, s, c)),
-            p0,
-        )
+        let r = if self.place_identity {
+            quat_times_joint(pq, self.axis, s, c)
+        } else {
+            // placement ⊗ (cos q/2, sin q/2 · axis) = c·P + s·(P ⊗ axis): 8
+            // multiplications off the chain, then one product on it.
+            let local = self.place_q.quaternion().coords * c + self.place_qa.coords * s;
+            quat_mul(pq, &Quaternion::from(local))
+        };
+        (UnitQuaternion::new_unchecked(r), p0)
     }
 
     /// `S · x`: the joint's motion subspace times a scalar rate.
