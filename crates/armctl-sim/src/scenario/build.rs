@@ -496,6 +496,62 @@ fn stc_common(s: &StcSpec) -> Result<(), SimError> {
     Ok(())
 }
 
+/// `controller.stc.preset`: true for `guarded` (the default), false for `paper_literal`.
+fn stc_preset_guarded(s: &StcSpec) -> Result<bool, SimError> {
+    let preset = one_of(
+        "controller.stc.preset",
+        s.preset.as_deref(),
+        "guarded",
+        &["guarded", "paper_literal"],
+    )?;
+    Ok(preset == "guarded")
+}
+
+/// The `[controller.stc]` estimator options that `SisoStcConfig` and
+/// `BlockStcConfig` share (same field names, different types, hence a macro),
+/// checked in this order: P(0), guards, b⁰ signs, b⁰ floor.
+macro_rules! stc_estimator_options {
+    ($cfg:ident, $s:ident, $n:expr) => {
+        if let Some(v) = $s.initial_covariance {
+            $cfg.initial_covariance = v;
+        }
+        if let Some(g) = &$s.guards {
+            $cfg.guards = guards(g)?;
+        }
+        if let Some(v) = &$s.b0_sign {
+            $cfg.b0_sign = signs(v, $n)?;
+        }
+        if let Some(f) = $s.b0_floor {
+            $cfg.b0_floor = (f > 0.0).then_some(ctl::GainFloor { floor: f });
+        }
+    };
+}
+
+/// The `[controller.stc]` control-law options both STC configs share, checked
+/// in this order: position gain c, velocity reference, voltage limit (the
+/// scenario's, else the plant's, else the preset's), regressor source,
+/// degenerate-step policy.
+macro_rules! stc_law_options {
+    ($cfg:ident, $s:ident, $plant_voltage_limit:expr) => {
+        if let Some(v) = $s.position_gain {
+            $cfg.position_gain = v;
+        }
+        if let Some(v) = &$s.velocity_reference {
+            $cfg.velocity_reference = vref(v)?;
+        }
+        $cfg.voltage_limit = $s
+            .voltage_limit_v
+            .or($plant_voltage_limit)
+            .unwrap_or($cfg.voltage_limit);
+        if let Some(v) = $s.regress_on_applied {
+            $cfg.regress_on_applied = v;
+        }
+        if let Some(v) = &$s.on_degenerate {
+            $cfg.on_degenerate = degenerate(v)?;
+        }
+    };
+}
+
 fn build_controller(
     c: &ControllerSpec,
     model: &Model,
@@ -508,13 +564,7 @@ fn build_controller(
         "koivo_guo_siso" => {
             let s = c.stc.clone().unwrap_or_default();
             stc_common(&s)?;
-            let preset = one_of(
-                "controller.stc.preset",
-                s.preset.as_deref(),
-                "guarded",
-                &["guarded", "paper_literal"],
-            )?;
-            let mut cfg = if preset == "guarded" {
+            let mut cfg = if stc_preset_guarded(&s)? {
                 ctl::SisoStcConfig::guarded(t, n)
             } else {
                 ctl::SisoStcConfig::paper_literal(t, n)
@@ -534,49 +584,17 @@ fn build_controller(
                     "`initial_a2`, `initial_b0`, `groups`, `weight` are for koivo_guo_mimo",
                 ));
             }
-            if let Some(v) = s.initial_covariance {
-                cfg.initial_covariance = v;
-            }
-            if let Some(g) = &s.guards {
-                cfg.guards = guards(g)?;
-            }
-            if let Some(v) = &s.b0_sign {
-                cfg.b0_sign = signs(v, n)?;
-            }
-            if let Some(f) = s.b0_floor {
-                cfg.b0_floor = (f > 0.0).then_some(ctl::GainFloor { floor: f });
-            }
+            stc_estimator_options!(cfg, s, n);
             if let Some(e) = &s.epsilon {
                 cfg.epsilon = epsilon(e, s.epsilon_value)?;
             }
-            if let Some(v) = s.position_gain {
-                cfg.position_gain = v;
-            }
-            if let Some(v) = &s.velocity_reference {
-                cfg.velocity_reference = vref(v)?;
-            }
-            cfg.voltage_limit = s
-                .voltage_limit_v
-                .or(plant_voltage_limit)
-                .unwrap_or(cfg.voltage_limit);
-            if let Some(v) = s.regress_on_applied {
-                cfg.regress_on_applied = v;
-            }
-            if let Some(v) = &s.on_degenerate {
-                cfg.on_degenerate = degenerate(v)?;
-            }
+            stc_law_options!(cfg, s, plant_voltage_limit);
             Box::new(ctl::SisoStc::new(n, cfg).map_err(ctl_err("controller.stc"))?)
         }
         "koivo_guo_mimo" => {
             let s = c.stc.clone().unwrap_or_default();
             stc_common(&s)?;
-            let preset = one_of(
-                "controller.stc.preset",
-                s.preset.as_deref(),
-                "guarded",
-                &["guarded", "paper_literal"],
-            )?;
-            let mut cfg = if preset == "guarded" {
+            let mut cfg = if stc_preset_guarded(&s)? {
                 ctl::BlockStcConfig::guarded(t)
             } else {
                 ctl::BlockStcConfig::paper_literal(t)
@@ -603,18 +621,7 @@ fn build_controller(
             if let Some(v) = s.initial_b0 {
                 cfg.initial_b0 = finite("controller.stc.initial_b0", v)?;
             }
-            if let Some(v) = s.initial_covariance {
-                cfg.initial_covariance = v;
-            }
-            if let Some(g) = &s.guards {
-                cfg.guards = guards(g)?;
-            }
-            if let Some(v) = &s.b0_sign {
-                cfg.b0_sign = signs(v, n)?;
-            }
-            if let Some(f) = s.b0_floor {
-                cfg.b0_floor = (f > 0.0).then_some(ctl::GainFloor { floor: f });
-            }
+            stc_estimator_options!(cfg, s, n);
             if s.epsilon.is_some() {
                 return Err(invalid(
                     "controller.stc.epsilon",
@@ -642,22 +649,7 @@ fn build_controller(
                     }
                 };
             }
-            if let Some(v) = s.position_gain {
-                cfg.position_gain = v;
-            }
-            if let Some(v) = &s.velocity_reference {
-                cfg.velocity_reference = vref(v)?;
-            }
-            cfg.voltage_limit = s
-                .voltage_limit_v
-                .or(plant_voltage_limit)
-                .unwrap_or(cfg.voltage_limit);
-            if let Some(v) = s.regress_on_applied {
-                cfg.regress_on_applied = v;
-            }
-            if let Some(v) = &s.on_degenerate {
-                cfg.on_degenerate = degenerate(v)?;
-            }
+            stc_law_options!(cfg, s, plant_voltage_limit);
             Box::new(ctl::BlockStc::new(cfg).map_err(ctl_err("controller.stc"))?)
         }
         "li_han" => {
