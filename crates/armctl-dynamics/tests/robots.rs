@@ -4,24 +4,15 @@
 //! hand-computed poses, the Li–Han arm against hand-computed poses,
 //! masses and the Li–Han singular configuration, and `by_name_or_path`.
 
+mod common;
+
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use armctl_dynamics::robots::{self, BUILT_IN};
 use armctl_dynamics::{
-    aba, coriolis_times_qd, crba, forward_kinematics, frame_jacobian, frame_pose, gravity, rnea,
-    DhConvention, Model, ModelError, ReferenceFrame,
+    crba, forward_kinematics, frame_jacobian, frame_pose, DhConvention, Model, ModelError, ReferenceFrame,
 };
 use nalgebra::{Matrix3, Vector3};
-use serde_json::Value;
-
-fn vecf(v: &Value, key: &str) -> Vec<f64> {
-    v[key]
-        .as_array()
-        .unwrap_or_else(|| panic!("fixture line lacks `{key}`"))
-        .iter()
-        .map(|x| x.as_f64().expect("a number"))
-        .collect()
-}
 
 /// Max abs error scaled by the magnitude of the reference (at least 1).
 fn scaled_err(ours: &[f64], reference: &[f64]) -> f64 {
@@ -31,10 +22,6 @@ fn scaled_err(ours: &[f64], reference: &[f64]) -> f64 {
         .zip(reference)
         .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
         / scale
-}
-
-fn row_major(m: impl Fn(usize, usize) -> f64, rows: usize, cols: usize) -> Vec<f64> {
-    (0..rows * cols).map(|k| m(k / cols, k % cols)).collect()
 }
 
 fn tip_position(model: &Model, q: &[f64]) -> Vector3<f64> {
@@ -75,66 +62,12 @@ fn stanford_matches_robotics_toolbox() {
 
 /// Every output of an RTB fixture (`tests/fixtures/*_rtb.jsonl`) to 1e-9 scaled.
 fn matches_rtb_fixture(model: &Model, fixture: &str) {
-    let model = model.clone();
-    let text =
-        std::fs::read_to_string(format!("{}/tests/fixtures/{fixture}", env!("CARGO_MANIFEST_DIR"))).unwrap();
-    let mut lines = text.lines();
-    let header: Value = serde_json::from_str(lines.next().unwrap()).unwrap();
-    let names: Vec<&str> = header["joint_names"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_str().unwrap())
-        .collect();
-    let ours: Vec<&str> = model.joints().iter().map(|j| j.name.as_str()).collect();
-    assert_eq!(ours, names);
-    let tip = model.frame_id(header["tip"].as_str().unwrap()).unwrap();
-    assert_eq!(model.tip(), tip, "default tip is the link-6 frame");
-
-    let n = model.nv();
-    let mut d = model.data();
-    let keys = [
-        "tip_pose",
-        "jacobian",
-        "mass_matrix",
-        "inverse_dynamics",
-        "gravity",
-        "coriolis_times_qd",
-        "forward_dynamics",
-    ];
-    let mut worst = [0.0f64; 7];
-    let mut count = 0;
-    for line in lines.filter(|l| !l.trim().is_empty()) {
-        let s: Value = serde_json::from_str(line).unwrap();
-        let (q, qd, qdd, tau) = (vecf(&s, "q"), vecf(&s, "qd"), vecf(&s, "qdd"), vecf(&s, "tau"));
-        forward_kinematics(&model, &mut d, &q).unwrap();
-        let pose = frame_pose(&model, &d, tip).unwrap().to_homogeneous();
-        let outputs: [Vec<f64>; 7] = [
-            row_major(|r, c| pose[(r, c)], 4, 4),
-            {
-                let j = frame_jacobian(&model, &mut d, &q, tip, ReferenceFrame::WorldAligned).unwrap();
-                row_major(|r, c| j[(r, c)], 6, n)
-            },
-            {
-                let m = crba(&model, &mut d, &q).unwrap();
-                row_major(|r, c| m[(r, c)], n, n)
-            },
-            rnea(&model, &mut d, &q, &qd, &qdd).unwrap().as_slice().to_vec(),
-            gravity(&model, &mut d, &q).unwrap().as_slice().to_vec(),
-            coriolis_times_qd(&model, &mut d, &q, &qd)
-                .unwrap()
-                .as_slice()
-                .to_vec(),
-            aba(&model, &mut d, &q, &qd, &tau).unwrap().as_slice().to_vec(),
-        ];
-        for (k, key) in keys.iter().enumerate() {
-            worst[k] = worst[k].max(scaled_err(&outputs[k], &vecf(&s, key)));
-        }
-        count += 1;
-    }
+    let e = common::fixture_errors(model, fixture, scaled_err);
+    assert_eq!(model.tip(), e.header_tip, "default tip is the link-6 frame");
+    let (count, worst) = (e.count, e.worst);
     assert_eq!(count, 16, "fixture states");
     eprintln!("{fixture}: worst scaled errors vs RTB {worst:?}");
-    for (key, w) in keys.iter().zip(worst) {
+    for (key, w) in common::FIXTURE_KEYS.iter().zip(worst) {
         assert!(w <= 1e-9, "{fixture} {key}: scaled error {w:e} vs RTB");
     }
 }

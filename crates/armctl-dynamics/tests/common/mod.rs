@@ -115,3 +115,102 @@ pub fn robots() -> Vec<Model> {
         general_tree(),
     ]
 }
+
+/// The outputs every fixture line (`tests/fixtures/*.jsonl`) carries, in the
+/// order of [`FixtureErrors::worst`].
+pub const FIXTURE_KEYS: [&str; 7] = [
+    "tip_pose",
+    "jacobian",
+    "mass_matrix",
+    "inverse_dynamics",
+    "gravity",
+    "coriolis_times_qd",
+    "forward_dynamics",
+];
+
+/// The worst error of each output over a fixture's states.
+pub struct FixtureErrors {
+    /// The tip frame the fixture's header names.
+    pub header_tip: armctl_dynamics::FrameId,
+    /// States (non-empty lines after the header).
+    pub count: usize,
+    /// Worst error per [`FIXTURE_KEYS`] entry, by the caller's metric.
+    pub worst: [f64; 7],
+}
+
+/// The numbers under `key` of one fixture line.
+pub fn fixture_vec(v: &serde_json::Value, key: &str) -> Vec<f64> {
+    v[key]
+        .as_array()
+        .unwrap_or_else(|| panic!("fixture line lacks `{key}`"))
+        .iter()
+        .map(|x| x.as_f64().expect("a number"))
+        .collect()
+}
+
+/// Reads `tests/fixtures/{fixture}` (a JSON header with `joint_names` and
+/// `tip`, then one state per line), checks the joint order against `model`,
+/// and evaluates every output at every state at the header's tip (world-
+/// aligned Jacobian, matrices row-major), measuring each against the
+/// fixture with `err(ours, reference)`.
+pub fn fixture_errors(model: &Model, fixture: &str, err: fn(&[f64], &[f64]) -> f64) -> FixtureErrors {
+    use armctl_dynamics::{
+        aba, coriolis_times_qd, crba, forward_kinematics, frame_jacobian, frame_pose, gravity, rnea,
+        ReferenceFrame,
+    };
+    use serde_json::Value;
+    let text =
+        std::fs::read_to_string(format!("{}/tests/fixtures/{fixture}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let mut lines = text.lines();
+    let header: Value = serde_json::from_str(lines.next().unwrap()).unwrap();
+    let names: Vec<&str> = header["joint_names"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_str().unwrap())
+        .collect();
+    let ours: Vec<&str> = model.joint_names().collect();
+    assert_eq!(ours, names, "joint order");
+    let tip = model.frame_id(header["tip"].as_str().unwrap()).unwrap();
+    let row_major = |m: &dyn Fn(usize, usize) -> f64, rows: usize, cols: usize| -> Vec<f64> {
+        (0..rows * cols).map(|k| m(k / cols, k % cols)).collect()
+    };
+    let n = model.nv();
+    let mut d = model.data();
+    let mut worst = [0.0f64; 7];
+    let mut count = 0;
+    for line in lines.filter(|l| !l.trim().is_empty()) {
+        let s: Value = serde_json::from_str(line).unwrap();
+        let v = |key: &str| fixture_vec(&s, key);
+        let (q, qd, qdd, tau) = (v("q"), v("qd"), v("qdd"), v("tau"));
+        forward_kinematics(model, &mut d, &q).unwrap();
+        let pose = frame_pose(model, &d, tip).unwrap().to_homogeneous();
+        let outputs: [Vec<f64>; 7] = [
+            row_major(&|r, c| pose[(r, c)], 4, 4),
+            {
+                let j = frame_jacobian(model, &mut d, &q, tip, ReferenceFrame::WorldAligned).unwrap();
+                row_major(&|r, c| j[(r, c)], 6, n)
+            },
+            {
+                let m = crba(model, &mut d, &q).unwrap();
+                row_major(&|r, c| m[(r, c)], n, n)
+            },
+            rnea(model, &mut d, &q, &qd, &qdd).unwrap().as_slice().to_vec(),
+            gravity(model, &mut d, &q).unwrap().as_slice().to_vec(),
+            coriolis_times_qd(model, &mut d, &q, &qd)
+                .unwrap()
+                .as_slice()
+                .to_vec(),
+            aba(model, &mut d, &q, &qd, &tau).unwrap().as_slice().to_vec(),
+        ];
+        for (k, key) in FIXTURE_KEYS.iter().enumerate() {
+            worst[k] = worst[k].max(err(&outputs[k], &v(key)));
+        }
+        count += 1;
+    }
+    FixtureErrors {
+        header_tip: tip,
+        count,
+        worst,
+    }
+}
