@@ -28,7 +28,8 @@ fn mass_scale_scales_inertia_and_gravity() {
     assert_eq!(double.frames()[double.tip()].name, m.frames()[m.tip()].name);
 }
 
-/// Outputs the sample index as its command, to see when it is applied.
+/// Outputs the sample index as its command on joint 0 (and 0 on joint 1),
+/// to see when it is applied.
 struct Counter {
     k: f64,
 }
@@ -37,7 +38,7 @@ impl Controller for Counter {
         "counter"
     }
     fn dof(&self) -> usize {
-        1
+        2
     }
     fn period(&self) -> f64 {
         0.01
@@ -54,6 +55,7 @@ impl Controller for Counter {
     fn step(&mut self, _m: &Measurement, _r: &Reference, command: &mut [f64]) -> Result<(), ControlError> {
         self.k += 1.0;
         command[0] = self.k;
+        command[1] = 0.0;
         Ok(())
     }
 }
@@ -75,37 +77,11 @@ fn one_joint() -> RigidBodyPlant {
 #[test]
 fn delay_applies_the_previous_command() {
     // A one-joint plant is not needed: the log's `tau` column shows the input held over each interval.
-    struct Two(Counter);
-    impl Controller for Two {
-        fn name(&self) -> &str {
-            "two"
-        }
-        fn dof(&self) -> usize {
-            2
-        }
-        fn period(&self) -> f64 {
-            0.01
-        }
-        fn reference_kind(&self) -> ReferenceKind {
-            ReferenceKind::Joint
-        }
-        fn output_kind(&self) -> Actuation {
-            Actuation::Torque
-        }
-        fn reset(&mut self) {
-            self.0.reset()
-        }
-        fn step(&mut self, m: &Measurement, r: &Reference, c: &mut [f64]) -> Result<(), ControlError> {
-            self.0.step(m, r, &mut c[..1])?;
-            c[1] = 0.0;
-            Ok(())
-        }
-    }
     for delay in [0u32, 1] {
         let mut cfg = RunConfig::new(0.0025, 0.05);
         cfg.delay_samples = delay;
         let reference = TrajectoryReference::joint(JointSetpoint { q: vec![0.0, 0.0] });
-        let mut r = Runner::new(one_joint(), Two(Counter { k: 0.0 }), reference, cfg).unwrap();
+        let mut r = Runner::new(one_joint(), Counter { k: 0.0 }, reference, cfg).unwrap();
         let log = r.run().unwrap();
         let l = log.layout;
         for k in 0..log.len() {
