@@ -53,6 +53,25 @@ pub enum TimeLaw {
     },
 }
 
+impl Progress {
+    /// Constant acceleration `a` from rest at s = 0, `t` after the start.
+    fn accelerating(a: f64, t: f64) -> Progress {
+        Progress {
+            s: 0.5 * a * t * t,
+            sd: a * t,
+            sdd: a,
+        }
+    }
+    /// Constant deceleration `a` to rest at s = 1, `r` before the end.
+    fn decelerating(a: f64, r: f64) -> Progress {
+        Progress {
+            s: 1.0 - 0.5 * a * r * r,
+            sd: a * r,
+            sdd: -a,
+        }
+    }
+}
+
 impl TimeLaw {
     /// Triangular profile; errors unless 0 < `peak_time` < `duration`.
     pub fn triangular(duration: f64, peak_time: f64) -> Result<Self, TrajectoryError> {
@@ -176,18 +195,9 @@ impl TimeLaw {
                 let a1 = v / peak_time;
                 let a2 = v / (duration - peak_time);
                 if t < peak_time {
-                    Progress {
-                        s: 0.5 * a1 * t * t,
-                        sd: a1 * t,
-                        sdd: a1,
-                    }
+                    Progress::accelerating(a1, t)
                 } else {
-                    let r = duration - t;
-                    Progress {
-                        s: 1.0 - 0.5 * a2 * r * r,
-                        sd: a2 * r,
-                        sdd: -a2,
-                    }
+                    Progress::decelerating(a2, duration - t)
                 }
             }
             TimeLaw::Trapezoidal {
@@ -199,11 +209,7 @@ impl TimeLaw {
                 let a1 = v / accel_time;
                 let a2 = v / decel_time;
                 if t < accel_time {
-                    Progress {
-                        s: 0.5 * a1 * t * t,
-                        sd: a1 * t,
-                        sdd: a1,
-                    }
+                    Progress::accelerating(a1, t)
                 } else if t <= duration - decel_time {
                     Progress {
                         s: 0.5 * v * accel_time + v * (t - accel_time),
@@ -211,12 +217,7 @@ impl TimeLaw {
                         sdd: 0.0,
                     }
                 } else {
-                    let r = duration - t;
-                    Progress {
-                        s: 1.0 - 0.5 * a2 * r * r,
-                        sd: a2 * r,
-                        sdd: -a2,
-                    }
+                    Progress::decelerating(a2, duration - t)
                 }
             }
             TimeLaw::Quintic { duration } => {
