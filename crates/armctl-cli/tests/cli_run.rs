@@ -3,10 +3,19 @@
 //! messages with file:line:column, partial logs of diverged runs.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Output};
 
 fn armctl() -> Command {
     Command::new(env!("CARGO_BIN_EXE_armctl"))
+}
+
+/// `armctl SUBCOMMAND FILE --out OUT EXTRA...`, run to completion.
+fn armctl_on(subcommand: &str, file: &Path, out: &Path, extra: &[&str]) -> Output {
+    armctl()
+        .args([subcommand, file.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .args(extra)
+        .output()
+        .unwrap()
 }
 
 fn tmp(name: &str) -> PathBuf {
@@ -49,10 +58,7 @@ fn run_writes_log_summary_and_figures() {
     let d = tmp("ok");
     let f = write(&d, "pd.toml", SCENARIO);
     let out = d.join("out");
-    let r = armctl()
-        .args(["run", f.to_str().unwrap(), "--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let r = armctl_on("run", &f, &out, &[]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     for file in [
         "log.csv",
@@ -77,18 +83,7 @@ fn run_writes_log_summary_and_figures() {
     assert_eq!(csv.lines().count(), 102);
     // --set overrides before validation; same seed → same bytes
     let out2 = d.join("out2");
-    let r = armctl()
-        .args([
-            "run",
-            f.to_str().unwrap(),
-            "--out",
-            out2.to_str().unwrap(),
-            "--no-plots",
-            "--set",
-            "seed=2",
-        ])
-        .output()
-        .unwrap();
+    let r = armctl_on("run", &f, &out2, &["--no-plots", "--set", "seed=2"]);
     assert!(r.status.success());
     assert_eq!(std::fs::read(out2.join("log.csv")).unwrap(), csv.as_bytes());
     assert!(!out2.join("joints.png").exists());
@@ -102,19 +97,13 @@ fn bad_scenarios_fail_with_file_line_column() {
         "typo.toml",
         &SCENARIO.replace("period_s = 0.005", "period_s = 0.005\nperiod = 1"),
     );
-    let r = armctl()
-        .args(["run", f.to_str().unwrap(), "--out", d.join("o").to_str().unwrap()])
-        .output()
-        .unwrap();
+    let r = armctl_on("run", &f, &d.join("o"), &[]);
     assert_eq!(r.status.code(), Some(1));
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(err.contains("typo.toml:12:1") && err.contains("period"), "{err}");
     // semantic error names the key
     let f = write(&d, "neg.toml", &SCENARIO.replace("1e-4", "-1e-4"));
-    let r = armctl()
-        .args(["run", f.to_str().unwrap(), "--out", d.join("o").to_str().unwrap()])
-        .output()
-        .unwrap();
+    let r = armctl_on("run", &f, &d.join("o"), &[]);
     assert_eq!(r.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&r.stderr).contains("position_sigma_revolute_rad"));
     // usage errors exit 2
@@ -131,16 +120,7 @@ fn diverged_run_keeps_partial_log_and_fails() {
         .replace("[plant.drive]\nmotors = \"puma560\"\n", "");
     let f = write(&d, "div.toml", &text);
     let out = d.join("out");
-    let r = armctl()
-        .args([
-            "run",
-            f.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--no-plots",
-        ])
-        .output()
-        .unwrap();
+    let r = armctl_on("run", &f, &out, &["--no-plots"]);
     assert_eq!(r.status.code(), Some(1));
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(err.contains("diverged") && err.contains("joint"), "{err}");
@@ -164,10 +144,7 @@ fn sweep_runs_a_grid_into_one_table() {
         "base = \"pd.toml\"\n[grid]\n\"plant.payload_kg\" = [0.0, 1.0]\n\"controller.period_s\" = [0.005, 0.01]\n[[cases]]\nname = \"slow\"\nset = { \"controller.period_s\" = 0.02 }\n",
     );
     let out = d.join("out");
-    let r = armctl()
-        .args(["sweep", sweep.to_str().unwrap(), "--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let r = armctl_on("sweep", &sweep, &out, &[]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let table = std::fs::read_to_string(out.join("summary.csv")).unwrap();
     assert_eq!(table.lines().count(), 1 + 4 + 1, "{table}");
@@ -181,10 +158,7 @@ fn sweep_runs_a_grid_into_one_table() {
         "bad.toml",
         "base = \"pd.toml\"\n[[cases]]\nname = \"neg\"\nset = { \"controller.period_s\" = -1.0 }\n",
     );
-    let r = armctl()
-        .args(["sweep", bad.to_str().unwrap(), "--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let r = armctl_on("sweep", &bad, &out, &[]);
     assert_eq!(r.status.code(), Some(1));
     assert!(std::fs::read_to_string(out.join("summary.csv"))
         .unwrap()
