@@ -7,12 +7,10 @@
 //!
 //! `cargo bench -p armctl-sim --bench throughput`
 
-use armctl_control::Actuation;
 use armctl_dynamics::{aba, robots, Model};
-use armctl_sim::drive::JointDrive;
 use armctl_sim::runner::NoObserver;
 use armctl_sim::scenario::{build, load_str};
-use armctl_sim::{Integrator, Plant, RigidBodyPlant, SensorModel};
+use armctl_sim::{Plant, RigidBodyPlant};
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::path::Path;
@@ -68,15 +66,7 @@ fn closed_loop(c: &mut Criterion) {
 }
 
 fn free_plant(model: Model) -> RigidBodyPlant {
-    let n = model.nv();
-    RigidBodyPlant::new(
-        model,
-        vec![JointDrive::torque(f64::INFINITY); n],
-        Actuation::Torque,
-        Integrator::Rk4,
-        SensorModel::perfect(n),
-    )
-    .unwrap()
+    RigidBodyPlant::torque_driven(model).unwrap()
 }
 
 fn step_overhead(c: &mut Criterion) {

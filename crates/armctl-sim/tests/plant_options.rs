@@ -62,16 +62,7 @@ impl Controller for Counter {
 
 fn one_joint() -> RigidBodyPlant {
     // joint 1 of the planar 2R arm alone would still see gravity; use a 2R and command joint 0 only
-    let model = robots::planar_2r(1.0, 1.0, 1.0, 1.0);
-    let n = model.nv();
-    RigidBodyPlant::new(
-        model,
-        vec![JointDrive::torque(f64::INFINITY); n],
-        Actuation::Torque,
-        Integrator::Rk4,
-        SensorModel::perfect(n),
-    )
-    .unwrap()
+    RigidBodyPlant::torque_driven(robots::planar_2r(1.0, 1.0, 1.0, 1.0)).unwrap()
 }
 
 #[test]

@@ -5,10 +5,9 @@
 
 use armctl_control::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
 use armctl_dynamics::robots;
-use armctl_sim::drive::JointDrive;
 use armctl_sim::reference::{JointSetpoint, TrajectoryReference};
 use armctl_sim::runner::Observer;
-use armctl_sim::{Integrator, Plant, RigidBodyPlant, RunConfig, Runner, SensorModel};
+use armctl_sim::{Plant, RigidBodyPlant, RunConfig, Runner};
 use proptest::prelude::*;
 
 struct Zero(f64);
@@ -49,7 +48,7 @@ proptest! {
         let dt = 0.0025;
         let period = ratio * dt;
         let model = robots::planar_2r(1.0, 1.0, 1.0, 1.0);
-        let plant = RigidBodyPlant::new(model, vec![JointDrive::torque(f64::INFINITY); 2], Actuation::Torque, Integrator::Rk4, SensorModel::perfect(2)).unwrap();
+        let plant = RigidBodyPlant::torque_driven(model).unwrap();
         let reference = TrajectoryReference::joint(JointSetpoint { q: vec![0.0, 0.0] });
         let mut r = Runner::new(plant, Zero(period), reference, RunConfig::new(dt, duration)).unwrap();
         let plan = r.step_plan();
