@@ -45,7 +45,7 @@
 // true for NaN, which is exactly what the breakdown checks must catch.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
-#[cfg(feature = "std")]
+#[cfg(feature = "batch")]
 mod batch;
 mod common;
 mod error;
@@ -58,7 +58,7 @@ mod rls;
 mod structured;
 mod ud;
 
-#[cfg(feature = "std")]
+#[cfg(feature = "batch")]
 pub use batch::{BatchLeastSquares, BatchMethod, BatchOptions, BatchSolution};
 pub use error::EstimationError;
 pub use guards::{Forgetting, Guards, ParamBound, ResetPolicy, TraceCeiling};

@@ -155,7 +155,7 @@ pub(crate) fn plan(
                 // constant term is ≤ 0 (‖Pφ‖² ≤ λ_max φᵀPφ ≤ T r): one
                 // positive root, taken in the cancellation-free form.
                 let (a, b, c) = (ceiling, ceiling * r - trace, gg - r * trace);
-                let disc = (b * b - 4.0 * a * c).max(0.0).sqrt();
+                let disc = sqrt((b * b - 4.0 * a * c).max(0.0));
                 let root = if b <= 0.0 {
                     (disc - b) / (2.0 * a)
                 } else {
@@ -241,5 +241,28 @@ pub(crate) fn check_mu(mu: f64) -> Result<(), EstimationError> {
         Ok(())
     } else {
         Err(EstimationError::ForgettingFactorOutOfRange { mu })
+    }
+}
+
+/// Square root of a non-negative finite `x`: the hardware instruction with
+/// `std`; without it (no libm in `core`), Newton's iteration from an
+/// exponent-halving first guess, which converges to within an ulp.
+#[inline]
+pub(crate) fn sqrt(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        x.sqrt()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        if !(x > 0.0) || x == f64::INFINITY {
+            return x;
+        }
+        // Halving the biased exponent gives a guess within a factor of 2.
+        let mut y = f64::from_bits((x.to_bits() >> 1) + (1023u64 << 51));
+        for _ in 0..6 {
+            y = 0.5 * (y + x / y);
+        }
+        y
     }
 }
