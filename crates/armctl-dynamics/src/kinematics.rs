@@ -83,9 +83,21 @@ pub fn frame_position(m: &Model, d: &Data, frame: FrameId) -> Result<Vector3<f64
     Ok(frame_world(m, d, frame).p)
 }
 
-/// Writes the world-aligned Jacobian of `frame` (after `fk_pass`).
-fn fill_jacobian_world(m: &Model, d: &mut Data, frame: FrameId) -> Se3 {
-    let of = frame_world(m, d, frame);
+/// World position of a frame's origin after `fk_pass` (matrix poses): the
+/// frame's rotation is not formed when only its origin is needed.
+#[inline]
+fn frame_world_position(m: &Model, d: &Data, frame: FrameId) -> Vector3<f64> {
+    let (body, place) = &m.frame_se3[frame];
+    if *body == NO_PARENT {
+        place.p
+    } else {
+        d.o_m_i[*body].transform_point(&place.p)
+    }
+}
+
+/// Writes the world-aligned Jacobian of `frame` whose origin is at `of_p`
+/// (after `fk_pass`).
+fn fill_jacobian_world(m: &Model, d: &mut Data, frame: FrameId, of_p: &Vector3<f64>) {
     // Column-major 6×n storage written in place: nalgebra's column views and
     // `copy_from` cost more than the arithmetic here.
     let jac = d.jacobian.as_mut_slice();
@@ -101,7 +113,7 @@ fn fill_jacobian_world(m: &Model, d: &mut Data, frame: FrameId) -> Se3 {
         if jm.prismatic {
             col[..3].copy_from_slice(z.as_slice());
         } else {
-            let r = of.p - o.p;
+            let r = of_p - o.p;
             col[0] = z.y * r.z - z.z * r.y;
             col[1] = z.z * r.x - z.x * r.z;
             col[2] = z.x * r.y - z.y * r.x;
@@ -111,7 +123,6 @@ fn fill_jacobian_world(m: &Model, d: &mut Data, frame: FrameId) -> Se3 {
         }
         j = jm.parent;
     }
-    of
 }
 
 /// 6×n geometric Jacobian of `frame` (runs forward kinematics itself).
@@ -129,8 +140,10 @@ pub fn frame_jacobian<'d>(
     check_arg(m, "q", q)?;
     check_frame(m, frame)?;
     fk_pass(m, d, q);
-    let of = fill_jacobian_world(m, d, frame);
+    let of_p = frame_world_position(m, d, frame);
+    fill_jacobian_world(m, d, frame, &of_p);
     if rf == ReferenceFrame::Local {
+        let of = frame_world(m, d, frame);
         for mut col in d.jacobian.column_iter_mut() {
             let v = of.r.tr_mul(&col.fixed_rows::<3>(0).into_owned());
             let w = of.r.tr_mul(&col.fixed_rows::<3>(3).into_owned());
@@ -178,7 +191,8 @@ pub fn frame_pose_jacobian<'d>(
     check_arg(m, "q", q)?;
     check_frame(m, frame)?;
     fk_pass(m, d, q);
-    let of = fill_jacobian_world(m, d, frame);
+    let of = frame_world(m, d, frame);
+    fill_jacobian_world(m, d, frame, &of.p);
     Ok((of.to_isometry(), &d.jacobian))
 }
 

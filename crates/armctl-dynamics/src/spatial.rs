@@ -188,7 +188,7 @@ impl Se3 {
     /// Point of frame b expressed in frame a.
     #[inline(always)]
     pub fn transform_point(&self, x: &Vector3<f64>) -> Vector3<f64> {
-        self.p + self.r * x
+        self.p + mat3_vec(&self.r, x)
     }
 
     /// Motion in frame a → same motion in frame b (Featherstone's `X` from a to b).
