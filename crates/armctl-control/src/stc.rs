@@ -270,6 +270,35 @@ pub fn koivo_guo_law(b0: f64, epsilon: f64, innovation: f64) -> Option<f64> {
     Some(b0 / denom * innovation)
 }
 
+/// The command of joint `joint` from the law's value: a degenerate law
+/// (`None`) follows `policy` — a typed error, or 0 V counted in
+/// `degenerate` — and a non-finite value is an error, never a command.
+/// Shared by the SISO (24) and block (30) controllers.
+fn resolve_law(
+    law: Option<f64>,
+    policy: DegeneratePolicy,
+    degenerate: &mut u64,
+    t: f64,
+    joint: usize,
+    what: &'static str,
+) -> Result<f64, ControlError> {
+    let u = match law {
+        Some(u) => u,
+        None => match policy {
+            DegeneratePolicy::Error => return Err(ControlError::DegenerateLaw { t, joint, what }),
+            DegeneratePolicy::ZeroCommand => {
+                *degenerate += 1;
+                0.0
+            }
+        },
+    };
+    if u.is_finite() {
+        Ok(u)
+    } else {
+        Err(ControlError::NonFiniteCommand { t, joint })
+    }
+}
+
 /// Decentralised Koivo–Guo STC: one RLS estimator and one law (24) per
 /// joint, output = joint velocity, input = motor voltage.
 ///
@@ -441,25 +470,14 @@ impl Controller for SisoStc {
             );
             // Prediction v(k+1) = a² v(k−1) + b⁰ u(k) + b¹ u(k−1) + h.
             let innovation = vstar - a2 * h.v1 - b1 * h.u1 - hh;
-            let u = match koivo_guo_law(b0, eps, innovation) {
-                Some(u) => u,
-                None => match self.cfg.on_degenerate {
-                    DegeneratePolicy::Error => {
-                        return Err(ControlError::DegenerateLaw {
-                            t,
-                            joint: j,
-                            what: "b̂⁰² + ε = 0 in Koivo–Guo (24)",
-                        })
-                    }
-                    DegeneratePolicy::ZeroCommand => {
-                        self.degenerate += 1;
-                        0.0
-                    }
-                },
-            };
-            if !u.is_finite() {
-                return Err(ControlError::NonFiniteCommand { t, joint: j });
-            }
+            let u = resolve_law(
+                koivo_guo_law(b0, eps, innovation),
+                self.cfg.on_degenerate,
+                &mut self.degenerate,
+                t,
+                j,
+                "b̂⁰² + ε = 0 in Koivo–Guo (24)",
+            )?;
             let limit = self.cfg.voltage_limit;
             let clamped = u.clamp(-limit, limit);
             command[j] = clamped;
@@ -855,25 +873,14 @@ impl Controller for BlockStc {
                 &h,
             );
             let innovation = vstar - a2v - b1 * h.u1 - hh;
-            let u = match koivo_guo_law(b0, weight, innovation) {
-                Some(u) => u,
-                None => match self.cfg.on_degenerate {
-                    DegeneratePolicy::Error => {
-                        return Err(ControlError::DegenerateLaw {
-                            t,
-                            joint: j,
-                            what: "B̂₀² + R singular in Koivo–Guo (30)",
-                        })
-                    }
-                    DegeneratePolicy::ZeroCommand => {
-                        self.degenerate += 1;
-                        0.0
-                    }
-                },
-            };
-            if !u.is_finite() {
-                return Err(ControlError::NonFiniteCommand { t, joint: j });
-            }
+            let u = resolve_law(
+                koivo_guo_law(b0, weight, innovation),
+                self.cfg.on_degenerate,
+                &mut self.degenerate,
+                t,
+                j,
+                "B̂₀² + R singular in Koivo–Guo (30)",
+            )?;
             let limit = self.cfg.voltage_limit;
             command[j] = u.clamp(-limit, limit);
             self.b0_prev[j] = b0;
