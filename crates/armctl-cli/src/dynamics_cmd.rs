@@ -1,4 +1,4 @@
-//! `armctl dynamics --model M [--tip LINK] --states FILE`: evaluates the
+//! `armctl dynamics --model M [--tip LINK] --states FILE [--output FILE]`: evaluates the
 //! kinematics and dynamics of a model on states read from a JSON Lines file
 //! and writes one JSON line per state, in the format of the reference
 //! fixtures (`crates/armctl-dynamics/tests/fixtures/README.md`), so the output
@@ -16,13 +16,45 @@
 //! `forward_dynamics` (from `tau`).
 
 use std::fmt::Write as _;
-use std::io::{BufWriter, Write};
+use std::path::PathBuf;
 
-use armctl_dynamics::{self as dynamics, robots, Data, FrameId, Model, ReferenceFrame};
+use armctl_dynamics::{self as dynamics, robots, Data, FrameId, Model, ModelError, ReferenceFrame};
 use serde_json::Value;
 
-use crate::error::Args;
+use crate::io::{self, Output, STDIO};
 use crate::CliError;
+
+/// The model options shared by `inspect` and `dynamics`.
+#[derive(Debug, clap::Args)]
+pub struct ModelArgs {
+    /// Robot model: a built-in name (puma560, stanford, li_han_3dof,
+    /// planar_2r) or a URDF file; `-` reads the URDF from standard input.
+    #[arg(short, long, value_name = "MODEL")]
+    pub model: String,
+    /// The frame (URDF link) whose pose and Jacobian are reported [default: the model's tip].
+    #[arg(long, value_name = "LINK")]
+    pub tip: Option<String>,
+}
+
+/// Arguments of `armctl dynamics`.
+#[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Input lines: {\"q\": [...], \"qd\": [...], \"qdd\": [...], \"tau\": [...]} \
+    (only q required); output keys: tip_pose, jacobian, mass_matrix, inverse_dynamics, gravity, \
+    coriolis_times_qd, forward_dynamics (see the crate README).\n\nExamples:\n  \
+    armctl dynamics --model puma560 --states states.jsonl\n  \
+    echo '{\"q\": [0, 0.5]}' | armctl dynamics --model planar_2r --states -"
+)]
+pub struct DynamicsArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// JSON Lines file of states, one per line; `-` reads standard input.
+    #[arg(short, long, value_name = "FILE")]
+    states: PathBuf,
+    /// Where to write the results; `-` is standard output. A file appears only once complete.
+    #[arg(short, long, value_name = "FILE", default_value = STDIO)]
+    output: PathBuf,
+}
 
 /// The four state vectors of one input line.
 struct State {
@@ -33,44 +65,50 @@ struct State {
 }
 
 /// Runs the subcommand.
-pub fn main(args: &[String]) -> Result<(), CliError> {
-    let args = Args::parse(args, &["model", "tip", "states"])?;
-    if let Some(extra) = args.positional.first() {
-        return Err(CliError::usage(format!("unexpected argument `{extra}`")));
+pub fn main(args: DynamicsArgs) -> Result<(), CliError> {
+    if args.model.model == STDIO && args.states.as_os_str() == STDIO {
+        return Err(CliError::usage(
+            "--model - and --states - both read standard input: give one of them as a file",
+        ));
     }
-    let model = load_model(args.require("model")?, args.get("tip"))?;
-    let states_path = args.require("states")?;
-    let text = std::fs::read_to_string(states_path)
-        .map_err(|e| CliError::failed(format!("{states_path}: cannot read: {e}")))?;
+    let model = load_model(&args.model)?;
+    let states_name = io::input_name(&args.states);
+    let text = io::read_text(&args.states)?;
 
-    let stdout = std::io::stdout();
-    let mut out = BufWriter::new(stdout.lock());
-    let io_err = |e: std::io::Error| CliError::failed(format!("cannot write output: {e}"));
-    out.write_all(header_line(&model).as_bytes()).map_err(io_err)?;
+    let mut out = Output::create(&args.output)?;
+    out.write_str(&header_line(&model))?;
 
     let mut data = model.data();
     let tip = model.tip();
     let mut line_buf = String::new();
     for (index, line) in text.lines().enumerate() {
         let line_no = index + 1;
-        let at = |what: String| CliError::failed(format!("{states_path}:{line_no}: {what}"));
+        let at = |what: String| CliError::input(format!("{states_name}:{line_no}: {what}"));
         let Some(state) = parse_state(line, &model).map_err(at)? else {
             continue;
         };
         line_buf.clear();
         evaluate(&model, &mut data, tip, &state, &mut line_buf).map_err(at)?;
-        out.write_all(line_buf.as_bytes()).map_err(io_err)?;
+        out.write_str(&line_buf)?;
     }
-    out.flush().map_err(io_err)
+    out.finish()
 }
 
-/// A built-in or URDF model, with the requested tip.
-pub(crate) fn load_model(spec: &str, tip: Option<&str>) -> Result<Model, CliError> {
-    let model = robots::by_name_or_path(spec).map_err(|e| CliError::failed(format!("{e}")))?;
-    match tip {
+/// A built-in or URDF model (`-`: URDF from standard input), with the requested tip.
+pub(crate) fn load_model(args: &ModelArgs) -> Result<Model, CliError> {
+    let model = if args.model == STDIO {
+        let text = io::read_text(std::path::Path::new(STDIO))?;
+        Model::from_urdf_str(&text).map_err(|e| CliError::input(format!("<stdin>: {e}")))?
+    } else {
+        robots::by_name_or_path(&args.model).map_err(|e| match e {
+            ModelError::Io { .. } => CliError::Io(e.to_string()),
+            _ => CliError::input(e),
+        })?
+    };
+    match &args.tip {
         Some(name) => model
             .with_tip(name)
-            .map_err(|e| CliError::failed(format!("--tip: {e}"))),
+            .map_err(|e| CliError::input(format!("--tip: {e}"))),
         None => Ok(model),
     }
 }

@@ -8,19 +8,24 @@ use std::fmt::Write as _;
 
 use armctl_dynamics::{JointType, Model};
 
-use crate::dynamics_cmd::load_model;
-use crate::error::Args;
+use crate::dynamics_cmd::{load_model, ModelArgs};
 use crate::CliError;
 
+/// Arguments of `armctl inspect`.
+#[derive(Debug, clap::Args)]
+#[command(after_help = "Examples:\n  \
+    armctl inspect --model puma560\n  \
+    armctl inspect --model robot.urdf --tip tool0\n  \
+    xacro robot.xacro | armctl inspect --model -")]
+pub struct InspectArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+}
+
 /// Runs the subcommand.
-pub fn main(args: &[String]) -> Result<(), CliError> {
-    let args = Args::parse(args, &["model", "tip"])?;
-    if let Some(extra) = args.positional.first() {
-        return Err(CliError::usage(format!("unexpected argument `{extra}`")));
-    }
-    let model = load_model(args.require("model")?, args.get("tip"))?;
-    print!("{}", report(&model));
-    Ok(())
+pub fn main(args: InspectArgs) -> Result<(), CliError> {
+    let model = load_model(&args.model)?;
+    crate::io::print(&report(&model))
 }
 
 fn fmt_limit(x: f64) -> String {

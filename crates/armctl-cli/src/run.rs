@@ -1,9 +1,11 @@
 //! `armctl run SCENARIO.toml --out DIR [--set key=value]... [--no-plots]`:
 //! runs one scenario and writes `log.csv`, `summary.json` and figures
 //! (PNG + SVG): joint tracking, hand path, errors, commands, estimated
-//! parameters. A progress bar goes to stderr for long runs. A run that
-//! diverges still writes its partial log and summary, then fails (exit 1).
+//! parameters. A progress bar goes to stderr for long runs when stderr is
+//! a terminal. A run that diverges still writes its partial log and summary,
+//! then fails (exit 4, `docs/cli.md`).
 
+use crate::io::Messages;
 use crate::CliError;
 use armctl_plot::{Figure, Panel, Series};
 use armctl_sim::log::{Layout, Log};
@@ -11,8 +13,6 @@ use armctl_sim::runner::Observer;
 use armctl_sim::scenario::{self, sweep::parse_override};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-
-const USAGE: &str = "armctl run SCENARIO.toml --out DIR [--set key=value]... [--no-plots]";
 
 /// A one-line progress bar on stderr, redrawn at most 50 times.
 pub struct ProgressBar {
@@ -64,74 +64,55 @@ impl Observer for ProgressBar {
     }
 }
 
-/// The directory after `--out` (shared by `run` and `sweep`).
-pub(crate) fn out_dir<'a>(it: &mut impl Iterator<Item = &'a String>) -> Result<PathBuf, CliError> {
-    it.next()
-        .map(PathBuf::from)
-        .ok_or_else(|| CliError::usage("`--out` needs a directory".into()))
-}
-
-/// The usage error for an unknown `--option` (shared by `run` and `sweep`).
-pub(crate) fn unknown_option(option: &str, usage: &str) -> CliError {
-    CliError::usage(format!("unknown option `{option}` ({usage})"))
-}
-
-struct Parsed {
+/// Arguments of `armctl run`.
+#[derive(Debug, clap::Args)]
+#[command(after_help = "Examples:\n  \
+    armctl run examples/pd_gravity_puma.toml --out out/pd\n  \
+    armctl run scenario.toml --out out/slow --set controller.period_s=0.01")]
+pub struct RunArgs {
+    /// The scenario file (TOML, docs/scenarios.md).
+    #[arg(value_name = "SCENARIO")]
     scenario: PathBuf,
+    /// Directory for log.csv, summary.json and the figures.
+    #[arg(short, long, value_name = "DIR")]
     out: PathBuf,
+    /// Override a scenario key before validation, e.g. `controller.period_s=0.01` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
     sets: Vec<String>,
-    plots: bool,
+    /// Write only log.csv and summary.json, no figures.
+    #[arg(long)]
+    no_plots: bool,
 }
 
-fn parse(args: &[String]) -> Result<Parsed, CliError> {
-    let mut scenario = None;
-    let mut out = None;
-    let mut sets = Vec::new();
-    let mut plots = true;
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--out" => out = Some(out_dir(&mut it)?),
-            "--set" => sets.push(
-                it.next()
-                    .ok_or_else(|| CliError::usage("`--set` needs key=value".into()))?
-                    .clone(),
-            ),
-            "--no-plots" => plots = false,
-            s if s.starts_with("--") => return Err(unknown_option(s, USAGE)),
-            s if scenario.is_none() => scenario = Some(PathBuf::from(s)),
-            s => return Err(CliError::usage(format!("unexpected argument `{s}` ({USAGE})"))),
-        }
-    }
-    Ok(Parsed {
-        scenario: scenario.ok_or_else(|| CliError::usage(format!("no scenario file ({USAGE})")))?,
-        out: out.ok_or_else(|| CliError::usage(format!("missing `--out DIR` ({USAGE})")))?,
-        sets,
-        plots,
-    })
+/// Checks that `path` can be opened for reading: an unreadable scenario is an
+/// I/O error (exit 5), not invalid input.
+pub(crate) fn check_readable(path: &Path) -> Result<(), CliError> {
+    std::fs::File::open(path)
+        .map(drop)
+        .map_err(|e| CliError::io(path.display(), format!("cannot read: {e}")))
 }
 
 /// Runs the subcommand.
-pub fn main(args: &[String]) -> Result<(), CliError> {
-    let p = parse(args)?;
+pub fn main(p: RunArgs, msg: Messages) -> Result<(), CliError> {
+    check_readable(&p.scenario)?;
     let overrides = p
         .sets
         .iter()
         .map(|s| parse_override(s))
         .collect::<Result<Vec<_>, _>>()
-        .map_err(CliError::failed)?;
-    let loaded = scenario::load_with_overrides(&p.scenario, &overrides).map_err(CliError::failed)?;
-    let mut built = scenario::build(&loaded).map_err(CliError::failed)?;
+        .map_err(|e| CliError::usage(format!("--set: {e}")))?;
+    let loaded = scenario::load_with_overrides(&p.scenario, &overrides).map_err(CliError::input)?;
+    let mut built = scenario::build(&loaded).map_err(CliError::input)?;
     for w in &built.warnings {
-        eprintln!("armctl: warning: {w}");
+        msg.warning(w);
     }
     let long = built.runner.samples() >= 500;
-    let mut bar = ProgressBar::new(&built.name, long);
+    let mut bar = ProgressBar::new(&built.name, long && msg.progress());
     let outcome = scenario::run_built(&mut built, &mut bar);
-    std::fs::create_dir_all(&p.out).map_err(|e| CliError::failed(format!("{}: {e}", p.out.display())))?;
-    write_outputs(&p.out, &outcome.log, &outcome.summary, p.plots)?;
+    std::fs::create_dir_all(&p.out).map_err(|e| CliError::io(p.out.display(), e))?;
+    write_outputs(&p.out, &outcome.log, &outcome.summary, !p.no_plots)?;
     let s = &outcome.summary;
-    println!(
+    msg.result(format_args!(
         "{}: {} ({} samples, {:.3} s): RMS hand error {:.3e} m, max {:.3e} m; saturated {:.1}% of samples; wrote {}",
         s.name,
         s.status,
@@ -141,9 +122,9 @@ pub fn main(args: &[String]) -> Result<(), CliError> {
         s.all.max_hand_error_m,
         100.0 * s.all.saturated_fraction,
         p.out.display()
-    );
+    ))?;
     match &s.error {
-        Some(e) => Err(CliError::failed(format!(
+        Some(e) => Err(CliError::simulation(format!(
             "{}: {e} (partial log written to {})",
             s.name,
             p.out.display()
@@ -153,7 +134,7 @@ pub fn main(args: &[String]) -> Result<(), CliError> {
 }
 
 fn io_err(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
-    move |e| CliError::failed(format!("{}: {e}", path.display()))
+    move |e| CliError::io(path.display(), e)
 }
 
 /// Writes `log.csv`, `summary.json` and (optionally) the figures into `dir`.
@@ -167,14 +148,14 @@ pub fn write_outputs(
     let f = std::fs::File::create(&csv).map_err(io_err(&csv))?;
     log.write_csv(std::io::BufWriter::new(f)).map_err(io_err(&csv))?;
     let js = dir.join("summary.json");
-    let text = serde_json::to_string_pretty(summary).map_err(CliError::failed)?;
+    let text = serde_json::to_string_pretty(summary).map_err(|e| CliError::io(js.display(), e))?;
     std::fs::write(&js, text + "\n").map_err(io_err(&js))?;
     if plots && log.len() >= 2 {
         for (name, fig) in figures(log) {
             fig.save_png(dir.join(format!("{name}.png")))
-                .map_err(CliError::failed)?;
+                .map_err(|e| CliError::io(dir.display(), e))?;
             fig.save_svg(dir.join(format!("{name}.svg")))
-                .map_err(CliError::failed)?;
+                .map_err(|e| CliError::io(dir.display(), e))?;
         }
     }
     Ok(())

@@ -190,7 +190,7 @@ fn bad_json_names_the_line() {
         None,
         "{\"q\": [0, 0]}\n{\"q\": [0, 0]}\n{\"q\": [0, 0}\n",
     );
-    assert_eq!(code, 1);
+    assert_eq!(code, 3, "invalid input");
     assert!(err.contains(":3: not valid JSON (column 12)"), "{err}");
     assert!(!err.contains("line 1"), "no confusing inner line number: {err}");
 }
@@ -228,7 +228,7 @@ fn non_object_and_missing_q_are_rejected() {
 #[test]
 fn unknown_model_lists_the_built_ins() {
     let (code, err) = fails_with("puma650", None, "{\"q\": [0, 0]}\n");
-    assert_eq!(code, 1);
+    assert_eq!(code, 3, "invalid input");
     for name in ["puma560", "stanford", "li_han_3dof", "planar_2r"] {
         assert!(err.contains(name), "{err}");
     }
@@ -249,7 +249,7 @@ fn missing_states_file_and_missing_option() {
         "--states",
         "/no/such/states.jsonl",
     ]);
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(5), "I/O error");
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("/no/such/states.jsonl"), "{err}");
     let out = armctl(&["dynamics", "--model", "puma560"]);

@@ -148,7 +148,7 @@ fn massless_link_warning_and_tip_option() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("tip: arm"));
     let out = armctl(&["inspect", "--model", path.to_str().unwrap(), "--tip", "nowhere"]);
     let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(3), "invalid input");
     assert!(
         err.contains("nowhere") && err.trim_end().lines().count() == 1,
         "{err}"
@@ -170,15 +170,16 @@ fn bad_models_fail_with_one_line() {
 <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#,
     )
     .unwrap();
-    for (model, needle) in [
-        ("puma650", "built-in"),
-        ("/no/such/arm.urdf", "/no/such/arm.urdf"),
-        (broken.to_str().unwrap(), "armctl-cli-inspect-broken"),
-        (negative.to_str().unwrap(), "mass"),
+    // exit 3: invalid input, 5: a file that cannot be read
+    for (model, needle, code) in [
+        ("puma650", "built-in", 3),
+        ("/no/such/arm.urdf", "/no/such/arm.urdf", 5),
+        (broken.to_str().unwrap(), "armctl-cli-inspect-broken", 3),
+        (negative.to_str().unwrap(), "mass", 3),
     ] {
         let out = armctl(&["inspect", "--model", model]);
         let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(1), "{model}: {err}");
+        assert_eq!(out.status.code(), Some(code), "{model}: {err}");
         assert!(!err.contains("panicked"), "{err}");
         assert_eq!(err.trim_end().lines().count(), 1, "{err}");
         assert!(err.contains(needle), "{model}: {err}");

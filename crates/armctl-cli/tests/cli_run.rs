@@ -1,5 +1,5 @@
 //! `armctl run` and `armctl sweep` end to end through the binary: outputs
-//! written, exit statuses (0 ok, 1 failed run or bad file, 2 usage), error
+//! written, exit statuses (0 ok, 2 usage, 3 invalid scenario, 4 diverged run), error
 //! messages with file:line:column, partial logs of diverged runs.
 
 use std::path::{Path, PathBuf};
@@ -98,13 +98,13 @@ fn bad_scenarios_fail_with_file_line_column() {
         &SCENARIO.replace("period_s = 0.005", "period_s = 0.005\nperiod = 1"),
     );
     let r = armctl_on("run", &f, &d.join("o"), &[]);
-    assert_eq!(r.status.code(), Some(1));
+    assert_eq!(r.status.code(), Some(3), "invalid input");
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(err.contains("typo.toml:12:1") && err.contains("period"), "{err}");
     // semantic error names the key
     let f = write(&d, "neg.toml", &SCENARIO.replace("1e-4", "-1e-4"));
     let r = armctl_on("run", &f, &d.join("o"), &[]);
-    assert_eq!(r.status.code(), Some(1));
+    assert_eq!(r.status.code(), Some(3), "invalid input");
     assert!(String::from_utf8_lossy(&r.stderr).contains("position_sigma_revolute_rad"));
     // usage errors exit 2
     let r = armctl().args(["run", f.to_str().unwrap()]).output().unwrap();
@@ -121,7 +121,7 @@ fn diverged_run_keeps_partial_log_and_fails() {
     let f = write(&d, "div.toml", &text);
     let out = d.join("out");
     let r = armctl_on("run", &f, &out, &["--no-plots"]);
-    assert_eq!(r.status.code(), Some(1));
+    assert_eq!(r.status.code(), Some(4), "simulation failure");
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(err.contains("diverged") && err.contains("joint"), "{err}");
     let rows = std::fs::read_to_string(out.join("log.csv"))
@@ -152,14 +152,14 @@ fn sweep_runs_a_grid_into_one_table() {
     let all: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(all.as_array().unwrap().len(), 5);
-    // a sweep with an invalid case still writes the table and exits 1
+    // a sweep with an invalid case still writes the table and exits 3
     let bad = write(
         &d,
         "bad.toml",
         "base = \"pd.toml\"\n[[cases]]\nname = \"neg\"\nset = { \"controller.period_s\" = -1.0 }\n",
     );
     let r = armctl_on("sweep", &bad, &out, &[]);
-    assert_eq!(r.status.code(), Some(1));
+    assert_eq!(r.status.code(), Some(3), "invalid input");
     assert!(std::fs::read_to_string(out.join("summary.csv"))
         .unwrap()
         .contains("invalid"));

@@ -1,0 +1,339 @@
+//! The conventional command-line interface, run as a process: `--help` on
+//! every subcommand, `--version`, suggestions for typos, `--opt=value`, `-`
+//! for standard input and output, `--quiet`, completions, the documented exit
+//! statuses (`docs/cli.md`) and no panic on a closed pipe.
+
+use std::io::{BufRead, BufReader, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn armctl(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_armctl"))
+        .args(args)
+        .output()
+        .expect("run armctl")
+}
+
+/// Runs with `input` on standard input.
+fn armctl_stdin(args: &[&str], input: &[u8]) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_armctl"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn armctl");
+    child.stdin.take().unwrap().write_all(input).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn repo(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(path)
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("armctl-cli-interface-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+const SUBCOMMANDS: &[&str] = &["inspect", "dynamics", "run", "sweep", "completions"];
+
+#[test]
+fn version_prints_the_crate_version() {
+    let o = armctl(&["--version"]);
+    assert_eq!(o.status.code(), Some(0));
+    assert_eq!(stdout(&o).trim(), format!("armctl {}", env!("CARGO_PKG_VERSION")));
+    // propagated to the subcommands
+    let o = armctl(&["run", "--version"]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(stdout(&o).contains(env!("CARGO_PKG_VERSION")));
+}
+
+#[test]
+fn every_subcommand_has_help_both_ways() {
+    for sub in SUBCOMMANDS {
+        let a = armctl(&[sub, "--help"]);
+        assert_eq!(a.status.code(), Some(0), "{sub} --help: {}", stderr(&a));
+        let text = stdout(&a);
+        assert!(text.contains(&format!("Usage: armctl {sub}")), "{sub}: {text}");
+        let b = armctl(&["help", sub]);
+        assert_eq!(b.status.code(), Some(0), "help {sub}");
+        assert_eq!(stdout(&b), text, "`armctl help {sub}` is `armctl {sub} --help`");
+    }
+    let o = armctl(&["run", "-h"]);
+    assert!(stdout(&o).contains("--out <DIR>") && stdout(&o).contains("--set <KEY=VALUE>"));
+    let o = armctl(&["--help"]);
+    assert_eq!(o.status.code(), Some(0));
+    for sub in SUBCOMMANDS {
+        assert!(stdout(&o).contains(sub), "{sub} listed");
+    }
+}
+
+#[test]
+fn typos_get_a_suggestion_and_exit_2() {
+    for (typed, meant) in [("rnu", "run"), ("inspct", "inspect"), ("sweeep", "sweep")] {
+        let o = armctl(&[typed]);
+        assert_eq!(o.status.code(), Some(2), "{typed}");
+        let err = stderr(&o);
+        assert!(
+            err.contains(&format!("unrecognized subcommand '{typed}'"))
+                && err.contains(&format!("a similar subcommand exists: '{meant}'")),
+            "{typed}: {err}"
+        );
+    }
+    let o = armctl(&["inspect", "--modle", "puma560"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("a similar argument exists: '--model'"),
+        "{}",
+        stderr(&o)
+    );
+    // no subcommand: usage on stderr, status 2
+    let o = armctl(&[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("Usage: armctl"));
+}
+
+#[test]
+fn equals_form_and_short_options() {
+    let a = armctl(&["inspect", "--model=puma560"]);
+    let b = armctl(&["inspect", "-m", "puma560"]);
+    let c = armctl(&["inspect", "--model", "puma560"]);
+    assert_eq!(a.status.code(), Some(0), "{}", stderr(&a));
+    assert_eq!(stdout(&a), stdout(&c));
+    assert_eq!(stdout(&b), stdout(&c));
+    assert!(stdout(&a).starts_with("model: puma560\n"));
+}
+
+#[test]
+fn model_from_stdin_equals_model_from_file() {
+    let path = repo("crates/armctl-dynamics/urdf/ur5.urdf");
+    let text = std::fs::read(&path).unwrap();
+    let from_file = armctl(&["inspect", "--model", path.to_str().unwrap()]);
+    let from_stdin = armctl_stdin(&["inspect", "--model", "-"], &text);
+    assert_eq!(from_stdin.status.code(), Some(0), "{}", stderr(&from_stdin));
+    assert_eq!(stdout(&from_stdin), stdout(&from_file));
+    // a broken document on stdin is invalid input named `<stdin>`
+    let o = armctl_stdin(&["inspect", "--model", "-"], b"<robot name=\"x\"><link");
+    assert_eq!(o.status.code(), Some(3));
+    assert!(
+        stderr(&o).starts_with("armctl: error: <stdin>:"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn states_from_stdin_and_output_to_a_file() {
+    let states = "{\"q\": [0.1, 0.2]}\n{\"q\": [0.3, -0.4], \"qd\": [1, 2]}\n";
+    let piped = armctl_stdin(
+        &["dynamics", "--model", "planar_2r", "--states", "-"],
+        states.as_bytes(),
+    );
+    assert_eq!(piped.status.code(), Some(0), "{}", stderr(&piped));
+    let lines: Vec<&str> = std::str::from_utf8(&piped.stdout).unwrap().lines().collect();
+    assert_eq!(lines.len(), 3, "header + 2 states");
+    assert!(lines[0].contains("joint_names"));
+
+    let d = tmp("dyn-out");
+    let out = d.join("result.jsonl");
+    let o = armctl_stdin(
+        &[
+            "dynamics",
+            "--model",
+            "planar_2r",
+            "--states=-",
+            "--output",
+            out.to_str().unwrap(),
+        ],
+        states.as_bytes(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(o.stdout.is_empty(), "nothing on stdout with --output FILE");
+    assert_eq!(std::fs::read(&out).unwrap(), piped.stdout);
+    let leftovers: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(leftovers.len(), 1, "no temporary file left: {leftovers:?}");
+
+    // a bad line: error on stderr, and no file under the final name
+    let bad = d.join("bad.jsonl");
+    let o = armctl_stdin(
+        &[
+            "dynamics",
+            "--model",
+            "planar_2r",
+            "--states",
+            "-",
+            "-o",
+            bad.to_str().unwrap(),
+        ],
+        b"{\"q\": [0, 0]}\n{\"q\": [0]}\n",
+    );
+    assert_eq!(o.status.code(), Some(3));
+    assert!(stderr(&o).contains("<stdin>:2:"), "{}", stderr(&o));
+    assert!(!bad.exists(), "a failed run leaves no file that looks complete");
+    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1, "temporary removed");
+
+    // both from stdin: usage error
+    let o = armctl_stdin(&["dynamics", "--model", "-", "--states", "-"], b"");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("both read standard input"));
+    // an output directory that does not exist: I/O error
+    let o = armctl_stdin(
+        &[
+            "dynamics",
+            "--model",
+            "planar_2r",
+            "--states",
+            "-",
+            "-o",
+            "/no/such/dir/x.jsonl",
+        ],
+        states.as_bytes(),
+    );
+    assert_eq!(o.status.code(), Some(5), "{}", stderr(&o));
+    assert!(stderr(&o).contains("/no/such/dir/x.jsonl"));
+}
+
+/// Reads one line of the output, closes the pipe and checks that armctl
+/// stops quietly with status 0.
+fn closed_pipe_is_quiet(args: &[&str], stdin: Option<&[u8]>) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_armctl"))
+        .args(args)
+        .stdin(if stdin.is_some() {
+            Stdio::piped()
+        } else {
+            Stdio::null()
+        })
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    if let Some(input) = stdin {
+        let mut pipe = child.stdin.take().unwrap();
+        let input = input.to_vec();
+        // write from a thread: armctl reads all input before writing
+        std::thread::spawn(move || {
+            let _ = pipe.write_all(&input);
+        });
+    }
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert!(!first.is_empty());
+    // the reader is dropped here: the pipe is closed, like `| head -1`
+    let out = child.wait_with_output().unwrap();
+    let err = stderr(&out);
+    assert!(!err.contains("panicked") && !err.contains("Broken pipe"), "{err}");
+    assert_eq!(out.status.code(), Some(0), "{args:?}: {err}");
+}
+
+#[test]
+fn closed_stdout_ends_quietly() {
+    closed_pipe_is_quiet(&["inspect", "--model", "puma560"], None);
+    closed_pipe_is_quiet(&["help"], None);
+    closed_pipe_is_quiet(&["completions", "zsh"], None);
+    // far more output than a pipe buffers (64 KiB), so the write must fail
+    let states = "{\"q\": [0.1, 0.2], \"qd\": [0.3, 0.4]}\n".repeat(5000);
+    closed_pipe_is_quiet(
+        &["dynamics", "--model", "planar_2r", "--states", "-"],
+        Some(states.as_bytes()),
+    );
+}
+
+#[test]
+fn completions_for_every_shell() {
+    for (shell, marker) in [
+        ("bash", "complete -F"),
+        ("zsh", "#compdef armctl"),
+        ("fish", "complete -c armctl"),
+        ("elvish", "edit:completion:arg-completer[armctl]"),
+        ("powershell", "Register-ArgumentCompleter"),
+    ] {
+        let o = armctl(&["completions", shell]);
+        assert_eq!(o.status.code(), Some(0), "{shell}");
+        let text = stdout(&o);
+        assert!(text.contains(marker), "{shell}: {text:.200}");
+        assert!(text.contains("inspect") && text.contains("model"), "{shell}");
+    }
+    let o = armctl(&["completions", "tcsh"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("possible values"), "{}", stderr(&o));
+}
+
+#[test]
+fn quiet_run_prints_nothing_and_redirected_stderr_gets_no_progress_bar() {
+    let scenario = repo("examples/puma560_pd_gravity.toml");
+    let d = tmp("quiet");
+    // 2,000 samples: long enough for a progress bar, were stderr a terminal
+    let o = armctl(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        d.join("a").to_str().unwrap(),
+        "--no-plots",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(stdout(&o).contains("wrote"), "result line: {}", stdout(&o));
+    assert!(
+        !stderr(&o).contains('\r'),
+        "no progress bar into a pipe: {:?}",
+        stderr(&o)
+    );
+    let o = armctl(&[
+        "--quiet",
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        d.join("b").to_str().unwrap(),
+        "--no-plots",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(o.stdout.is_empty(), "{}", stdout(&o));
+    // `-q` is global: accepted after the subcommand too
+    let o = armctl(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "-q",
+        "--out",
+        d.join("c").to_str().unwrap(),
+        "--no-plots",
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(o.stdout.is_empty());
+    assert_eq!(
+        std::fs::read(d.join("b/log.csv")).unwrap(),
+        std::fs::read(d.join("a/log.csv")).unwrap()
+    );
+}
+
+#[test]
+fn unreadable_scenario_is_an_io_error() {
+    let d = tmp("unreadable");
+    let o = armctl(&["run", "/no/such/scenario.toml", "--out", d.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(5), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("/no/such/scenario.toml: cannot read"),
+        "{}",
+        stderr(&o)
+    );
+    let o = armctl(&["sweep", "/no/such/sweep.toml", "--out", d.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(5));
+    // missing required arguments: usage
+    let o = armctl(&["sweep", "--out", d.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("<FILE>"), "{}", stderr(&o));
+}
