@@ -1,6 +1,8 @@
 //! `cargo xtask`: project automation. Parses arguments, runs, sets the exit
 //! status; everything else is in the library.
 
+mod fuzz;
+
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -11,13 +13,15 @@ USAGE:
     cargo xtask reproduce [--quick] [--out DIR] [--only ID...] [--jobs N] [--no-progress]
     cargo xtask list
     cargo xtask gains
+    cargo xtask fuzz [--seconds N] [--target T]... [--update-corpus]
 
 reproduce  runs both papers' experiments and writes REPORT.md, summary.json,
            figures/ and logs/ to DIR (default target/reproduce). Exit status 1
            if any experiment could not run (a claim that is not met is
            reported as FAIL, not an error); 2 on bad usage or unwritable output.
 list       prints the experiment ids.
-gains      prints the scenario gains by the rules of xtask/src/gains.rs.";
+gains      prints the scenario gains by the rules of xtask/src/gains.rs.
+fuzz       runs the AFL++ fuzz targets of crates/armctl-fuzz (docs/fuzzing.md).";
 
 fn parse(args: &[String]) -> Result<xtask::Options, String> {
     let mut opts = xtask::Options::new();
@@ -71,6 +75,7 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         },
+        Some("fuzz") => fuzz::main(&args[1..]),
         Some("list") => {
             for id in xtask::experiment_ids() {
                 println!("{id}");

@@ -1,0 +1,188 @@
+//! Fuzz targets for armctl's parsers. Each target takes arbitrary bytes,
+//! feeds them to a parser and checks the contract that parser promises:
+//! never a panic, and whatever is accepted behaves (finite numbers or a typed
+//! error downstream, output that reads back). A violated contract panics,
+//! which the fuzzer records as a crash.
+//!
+//! The same functions run in three places:
+//! - under AFL++ (`cargo xtask fuzz`, binaries in `src/bin/`, built with the
+//!   `afl` feature by `cargo afl build`);
+//! - in the ordinary test run (`tests/replay.rs`), over the committed corpus
+//!   (`corpus/TARGET/`) and every crash ever found (`regressions/TARGET/`), so
+//!   a fixed bug stays fixed without the fuzzer installed;
+//! - by hand: [`run`] with a target name.
+
+use std::sync::OnceLock;
+
+use armctl_cli::states::{evaluate, header_line, parse_state};
+use armctl_dynamics::{
+    aba, coriolis_times_qd, crba, frame_jacobian, gravity, kinetic_energy, potential_energy, rnea, robots,
+    Model, ReferenceFrame,
+};
+
+/// The targets, by the name `cargo xtask fuzz --target` and the corpus
+/// folders use.
+pub const TARGETS: &[&str] = &["urdf", "states"];
+
+/// Runs target `name` on `data`; `false` if there is no such target.
+pub fn run(name: &str, data: &[u8]) -> bool {
+    match name {
+        "urdf" => urdf(data),
+        "states" => states(data),
+        _ => return false,
+    }
+    true
+}
+
+/// The URDF loader ([`Model::from_urdf_str`]). Contract: it returns a model
+/// or a typed error, never panics; on an accepted model, every frame can be
+/// made the tip, and the kernels (FK, Jacobian, RNEA, gravity, C q̇, CRBA,
+/// ABA, energies) at two states return finite numbers or a typed error.
+pub fn urdf(data: &[u8]) {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let Ok(model) = Model::from_urdf_str(text) else {
+        return;
+    };
+    assert_eq!(model.nv(), model.joints().len(), "nv = number of joints");
+    for frame in model.frames() {
+        let name = frame.name.clone();
+        let with = model.clone().with_tip(&name);
+        assert!(
+            with.is_ok(),
+            "frame `{name}` listed but not usable as tip: {with:?}"
+        );
+    }
+    let n = model.nv();
+    let mut d = model.data();
+    let zero = vec![0.0; n];
+    let q: Vec<f64> = (0..n).map(|i| 0.7 * i as f64 - 1.1).collect();
+    let qd: Vec<f64> = (0..n).map(|i| 0.5 - 0.3 * i as f64).collect();
+    let finite = |what: &str, xs: &mut dyn Iterator<Item = f64>| {
+        let bad: Vec<f64> = xs.filter(|x| !x.is_finite()).collect();
+        assert!(
+            bad.is_empty(),
+            "{what}: non-finite result {bad:?} from an accepted model"
+        );
+    };
+    for (q, qd) in [(&zero, &zero), (&q, &qd)] {
+        if let Ok(j) = frame_jacobian(&model, &mut d, q, model.tip(), ReferenceFrame::WorldAligned) {
+            finite("jacobian", &mut j.iter().copied());
+        }
+        if let Ok(t) = rnea(&model, &mut d, q, qd, qd) {
+            finite("rnea", &mut t.iter().copied());
+        }
+        if let Ok(g) = gravity(&model, &mut d, q) {
+            finite("gravity", &mut g.iter().copied());
+        }
+        if let Ok(c) = coriolis_times_qd(&model, &mut d, q, qd) {
+            finite("coriolis_times_qd", &mut c.iter().copied());
+        }
+        if let Ok(m) = crba(&model, &mut d, q) {
+            finite("crba", &mut m.iter().copied());
+        }
+        if let Ok(a) = aba(&model, &mut d, q, qd, qd) {
+            finite("aba", &mut a.iter().copied());
+        }
+        if let Ok(e) = kinetic_energy(&model, &mut d, q, qd) {
+            finite("kinetic_energy", &mut std::iter::once(e));
+        }
+        if let Ok(e) = potential_energy(&model, &mut d, q) {
+            finite("potential_energy", &mut std::iter::once(e));
+        }
+    }
+}
+
+/// The models the `states` target reads lines for: a 2-joint and a 6-joint
+/// arm, so both short and long vectors are meaningful.
+fn state_models() -> &'static [Model] {
+    static MODELS: OnceLock<Vec<Model>> = OnceLock::new();
+    MODELS.get_or_init(|| {
+        ["planar_2r", "puma560"]
+            .iter()
+            .map(|name| robots::by_name_or_path(name).expect("built-in robot"))
+            .collect()
+    })
+}
+
+/// The `armctl dynamics` JSON Lines reader ([`parse_state`], [`evaluate`]).
+/// Contract, per line and model: no panic; an accepted state has vectors of
+/// the model's length with finite entries; its output line is a JSON object
+/// with the eleven documented keys whose `q` reads back bit for bit; a
+/// refused line has a non-empty message.
+pub fn states(data: &[u8]) {
+    let text = String::from_utf8_lossy(data);
+    for model in state_models() {
+        let header: serde_json::Value = serde_json::from_str(&header_line(model)).expect("header is JSON");
+        assert_eq!(header["joint_names"].as_array().map(Vec::len), Some(model.nv()));
+        let mut d = model.data();
+        let mut line = String::new();
+        for input in text.lines() {
+            let state = match parse_state(input, model) {
+                Ok(Some(s)) => s,
+                Ok(None) => continue,
+                Err(e) => {
+                    assert!(!e.to_string().is_empty());
+                    continue;
+                }
+            };
+            for v in [&state.q, &state.qd, &state.qdd, &state.tau] {
+                assert_eq!(v.len(), model.nv());
+                assert!(
+                    v.iter().all(|x| x.is_finite()),
+                    "accepted a non-finite entry: {v:?}"
+                );
+            }
+            line.clear();
+            match evaluate(model, &mut d, model.tip(), &state, &mut line) {
+                Ok(()) => check_output_line(&line, &state.q),
+                Err(e) => assert!(!e.to_string().is_empty()),
+            }
+        }
+    }
+}
+
+const OUTPUT_KEYS: [&str; 11] = [
+    "q",
+    "qd",
+    "qdd",
+    "tau",
+    "tip_pose",
+    "jacobian",
+    "mass_matrix",
+    "inverse_dynamics",
+    "gravity",
+    "coriolis_times_qd",
+    "forward_dynamics",
+];
+
+fn check_output_line(line: &str, q: &[f64]) {
+    assert!(
+        line.ends_with('\n') && !line[..line.len() - 1].contains('\n'),
+        "one line"
+    );
+    let v: serde_json::Value = match serde_json::from_str(line) {
+        Ok(v) => v,
+        Err(e) => panic!("output is not JSON ({e}): {line}"),
+    };
+    let obj = v.as_object().expect("output is an object");
+    for key in OUTPUT_KEYS {
+        let arr = obj
+            .get(key)
+            .and_then(|a| a.as_array())
+            .unwrap_or_else(|| panic!("missing `{key}`"));
+        assert!(
+            arr.iter().all(|x| x.as_f64().is_some_and(f64::is_finite)),
+            "`{key}` not finite numbers"
+        );
+    }
+    let echoed: Vec<f64> = obj["q"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|x| x.as_f64())
+        .collect();
+    let same = echoed.len() == q.len() && echoed.iter().zip(q).all(|(a, b)| a.to_bits() == b.to_bits());
+    assert!(same, "q does not read back bit for bit: {q:?} -> {echoed:?}");
+}
