@@ -80,7 +80,8 @@ pub fn aba<'d>(
         let jm = &m.jm[i];
         let s = s6(jm);
         let u = d.ia[i] * s;
-        let dd = s.dot(&u);
+        // D = SᵀIᴬS + armature (the rotor spins with the joint rate only).
+        let dd = s.dot(&u) + m.armature[i];
         if dd.is_nan() || dd <= 0.0 || dd.is_infinite() {
             return Err(DynamicsError::Singular {
                 joint: m.joints[i].name.clone(),

@@ -102,7 +102,7 @@ impl ModelBuilder {
         }
         inertia
             .validate()
-            .map_err(|e| ModelError::invalid("link", body_name, e))?;
+            .map_err(|e| ModelError::inertia("link", body_name, e))?;
         let index = self.joints.len();
         self.joints.push(Joint {
             name: name.to_string(),
@@ -139,7 +139,7 @@ impl ModelBuilder {
         check_placement("link", name, &placement)?;
         inertia
             .validate()
-            .map_err(|e| ModelError::invalid("link", name, e))?;
+            .map_err(|e| ModelError::inertia("link", name, e))?;
         let x = Se3::from_isometry(&placement);
         let bi = inertia.to_body().transform_to_parent(&x);
         match parent {
@@ -245,6 +245,7 @@ impl ModelBuilder {
             }
         }
         let mut model = Model {
+            armature: vec![0.0; n],
             branch_pairs,
             name: self.name,
             gravity: self.gravity,
@@ -282,14 +283,14 @@ fn check_placement(element: &str, name: &str, p: &Isometry3<f64>) -> Result<(), 
     if !ok {
         return Err(ModelError::invalid(element, name, "origin is not finite"));
     }
-    if p.translation.vector.amax() > crate::model::MAX_LENGTH {
+    if p.translation.vector.amax() > crate::inertia::MAX_LENGTH {
         return Err(ModelError::invalid(
             element,
             name,
             format!(
                 "origin {:?} m is implausibly far (limit {:e} m)",
                 p.translation.vector.as_slice(),
-                crate::model::MAX_LENGTH
+                crate::inertia::MAX_LENGTH
             ),
         ));
     }

@@ -41,7 +41,7 @@ pub(crate) fn crba_pass(m: &Model, d: &mut Data, q: &[f64]) {
         // ic[i] is complete: every child (index > i) has been folded in.
         let ic = d.ic[i];
         let f = ic.mul_motion(&d.s_w[i]);
-        d.mass_matrix[(i, i)] = d.s_w[i].dot(&f);
+        d.mass_matrix[(i, i)] = d.s_w[i].dot(&f) + m.armature[i];
         let mut j = jm.parent;
         while j != NO_PARENT {
             let mij = d.s_w[j].dot(&f);

@@ -6,7 +6,7 @@ use crate::kinematics::fk_pass;
 use crate::model::{Model, NO_PARENT};
 use crate::spatial::Motion;
 
-/// Kinetic energy ½ q̇ᵀ M(q) q̇ = Σ ½ vᵢᵀ Iᵢ vᵢ (J).
+/// Kinetic energy ½ q̇ᵀ M(q) q̇ = Σ ½ vᵢᵀ Iᵢ vᵢ + Σ ½ armatureᵢ q̇ᵢ² (J).
 pub fn kinetic_energy(m: &Model, d: &mut Data, q: &[f64], qd: &[f64]) -> Result<f64, DynamicsError> {
     check_data(m, d)?;
     check_arg(m, "q", q)?;
@@ -22,7 +22,7 @@ pub fn kinetic_energy(m: &Model, d: &mut Data, q: &[f64], qd: &[f64]) -> Result<
         let v = x.act_inv_motion(&vp).add(&jm.s_times(qd[i]));
         d.li_m_i[i] = x;
         d.v[i] = v;
-        e += jm.inertia.kinetic_energy(&v);
+        e += jm.inertia.kinetic_energy(&v) + 0.5 * m.armature[i] * qd[i] * qd[i];
     }
     if !e.is_finite() {
         return Err(DynamicsError::NonFiniteResult {

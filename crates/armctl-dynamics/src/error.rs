@@ -3,6 +3,7 @@
 
 use std::fmt;
 
+use crate::inertia::InertiaError;
 use crate::FrameId;
 
 /// Where in a source (URDF file or string, DH table, builder call) an error sits.
@@ -83,6 +84,35 @@ pub enum ModelError {
         /// The joint.
         at: Location,
     },
+    /// A link's (or builder call's) inertia is not physical; the cause is
+    /// the [`InertiaError`] returned by `source()`.
+    InvalidInertia {
+        /// The link.
+        at: Location,
+        /// What is wrong with the inertia (boxed: keeps `ModelError` small).
+        source: Box<InertiaError>,
+    },
+    /// A parameter of a model edit (`with_armature`, `scale_masses`) is out
+    /// of range.
+    InvalidParameter {
+        /// Which parameter (`armature`, `mass scale factor`).
+        parameter: &'static str,
+        /// The joint the value belongs to, for per-joint parameters.
+        joint: Option<String>,
+        /// The value given.
+        value: f64,
+        /// What it must be (`finite and >= 0`, ...).
+        requirement: &'static str,
+    },
+    /// A per-joint parameter slice has the wrong length.
+    ParameterLength {
+        /// Which parameter (`armature`).
+        parameter: &'static str,
+        /// The model's `nv`.
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
     /// A frame (link) name that does not exist in the model.
     UnknownFrame {
         /// The requested name.
@@ -99,6 +129,7 @@ impl ModelError {
             ModelError::InvalidElement { at, .. }
             | ModelError::UnsupportedJoint { at, .. }
             | ModelError::Topology { at, .. }
+            | ModelError::InvalidInertia { at, .. }
             | ModelError::MasslessSubtree { at } => Some(at),
             _ => None,
         }
@@ -109,8 +140,20 @@ impl ModelError {
             ModelError::InvalidElement { at, .. }
             | ModelError::UnsupportedJoint { at, .. }
             | ModelError::Topology { at, .. }
+            | ModelError::InvalidInertia { at, .. }
             | ModelError::MasslessSubtree { at } => Some(at),
             _ => None,
+        }
+    }
+
+    pub(crate) fn inertia(element: &str, name: &str, source: InertiaError) -> ModelError {
+        ModelError::InvalidInertia {
+            at: Location {
+                element: element.to_string(),
+                name: name.to_string(),
+                ..Location::default()
+            },
+            source: Box::new(source),
         }
     }
 
@@ -156,6 +199,27 @@ impl fmt::Display for ModelError {
                 f,
                 "{at}: the joint moves no mass or inertia (its whole subtree is massless), so M(q) is singular"
             ),
+            ModelError::InvalidInertia { at, source } => write!(f, "{at}: {source}"),
+            ModelError::InvalidParameter {
+                parameter,
+                joint,
+                value,
+                requirement,
+            } => match joint {
+                Some(joint) => write!(
+                    f,
+                    "{parameter} of joint '{joint}' is {value}; it must be {requirement}"
+                ),
+                None => write!(f, "{parameter} is {value}; it must be {requirement}"),
+            },
+            ModelError::ParameterLength {
+                parameter,
+                expected,
+                got,
+            } => write!(
+                f,
+                "{parameter} has {got} entries, the model has {expected} velocity coordinates"
+            ),
             ModelError::UnknownFrame { name, model } => {
                 write!(f, "model '{model}' has no link/frame named '{name}'")
             }
@@ -163,7 +227,14 @@ impl fmt::Display for ModelError {
     }
 }
 
-impl std::error::Error for ModelError {}
+impl std::error::Error for ModelError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            ModelError::InvalidInertia { source, .. } => Some(source.as_ref()),
+            _ => None,
+        }
+    }
+}
 
 /// Errors from evaluating a kernel on a state.
 #[derive(Debug, Clone, PartialEq)]

@@ -29,8 +29,10 @@ mod coriolis;
 mod crba;
 mod data;
 mod dh;
+mod edit;
 mod energy;
 mod error;
+mod inertia;
 mod kinematics;
 mod model;
 mod rnea;
@@ -46,14 +48,12 @@ pub use data::{Data, ReferenceFrame};
 pub use dh::{DhConvention, DhLink};
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::{DynamicsError, Location, ModelError};
+pub use inertia::{Inertia, InertiaError, MAX_INERTIA, MAX_LENGTH, MAX_MASS};
 pub use kinematics::{
     forward_kinematics, frame_jacobian, frame_pose, frame_pose_jacobian, frame_position,
     frame_position_jacobian, jacobian_dot_times_qd,
 };
-pub use model::{
-    Frame, FrameId, Inertia, Joint, JointIndex, JointLimits, JointType, Model, MAX_INERTIA, MAX_LENGTH,
-    MAX_MASS,
-};
+pub use model::{Frame, FrameId, Joint, JointIndex, JointLimits, JointType, Model};
 pub use rnea::{coriolis_times_qd, gravity, rnea, rnea_with_wrench};
 
 /// Built-in robots, each documented with its source.

@@ -7,6 +7,7 @@ use nalgebra::{Isometry3, Matrix3, Quaternion, Unit, UnitQuaternion, Vector3};
 
 use crate::data::Data;
 use crate::error::ModelError;
+pub(crate) use crate::inertia::Inertia;
 use crate::spatial::{mat3_mul, mat3_vec, BodyInertia, Force, Motion, Se3};
 
 /// Index of a movable joint / the body it carries (0-based, depth-first order).
@@ -82,118 +83,6 @@ impl JointLimits {
 impl Default for JointLimits {
     fn default() -> Self {
         JointLimits::unlimited()
-    }
-}
-
-/// Largest accepted body mass (kg): beyond it the dynamics overflow long
-/// before the number means a robot.
-pub const MAX_MASS: f64 = 1e7;
-/// Largest accepted length (joint offset, centre of mass) (m).
-pub const MAX_LENGTH: f64 = 1e4;
-/// Largest accepted rotational inertia entry (kg m²).
-pub const MAX_INERTIA: f64 = 1e10;
-
-/// Mass, centre of mass (in the body frame) and rotational inertia about the
-/// centre of mass (in the body frame's axes).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Inertia {
-    /// Mass (kg).
-    pub mass: f64,
-    /// Centre of mass in the body frame (m).
-    pub com: Vector3<f64>,
-    /// Rotational inertia about the centre of mass, body axes (kg m²).
-    pub inertia_com: Matrix3<f64>,
-}
-
-impl Inertia {
-    /// A point mass at `com`.
-    pub fn point_mass(mass: f64, com: Vector3<f64>) -> Self {
-        Inertia {
-            mass,
-            com,
-            inertia_com: Matrix3::zeros(),
-        }
-    }
-    /// No mass (a link without `<inertial>`).
-    pub fn zero() -> Self {
-        Inertia {
-            mass: 0.0,
-            com: Vector3::zeros(),
-            inertia_com: Matrix3::zeros(),
-        }
-    }
-    /// True if mass and rotational inertia are all zero.
-    pub fn is_zero(&self) -> bool {
-        self.mass == 0.0 && self.inertia_com.iter().all(|x| *x == 0.0)
-    }
-
-    /// Checks physical consistency: finite, mass ≥ 0, inertia symmetric,
-    /// positive semi-definite, principal moments obeying the triangle
-    /// inequality. Returns a description of the first problem.
-    pub fn validate(&self) -> Result<(), String> {
-        if !self.mass.is_finite() || !self.com.iter().all(|x| x.is_finite()) {
-            return Err("mass or centre of mass is not finite".into());
-        }
-        if !self.inertia_com.iter().all(|x| x.is_finite()) {
-            return Err("inertia is not finite".into());
-        }
-        if self.mass < 0.0 {
-            return Err(format!("negative mass {}", self.mass));
-        }
-        if self.mass > MAX_MASS || self.com.amax() > MAX_LENGTH {
-            return Err(format!(
-                "implausible magnitude (mass {} kg, centre of mass {:?} m; limits {MAX_MASS:e} kg, {MAX_LENGTH:e} m)",
-                self.mass,
-                self.com.as_slice()
-            ));
-        }
-        if self.inertia_com.amax() > MAX_INERTIA {
-            return Err(format!("implausible inertia (limit {MAX_INERTIA:e} kg m²)"));
-        }
-        let i = &self.inertia_com;
-        let scale = i.abs().max().max(f64::MIN_POSITIVE);
-        let asym = (i - i.transpose()).abs().max();
-        if asym > 1e-9 * scale {
-            return Err("inertia matrix is not symmetric".into());
-        }
-        if scale <= f64::MIN_POSITIVE {
-            return Ok(());
-        }
-        let eig = nalgebra::SymmetricEigen::new(*i).eigenvalues;
-        let tol = 1e-9 * scale;
-        let (a, b, c) = (eig[0], eig[1], eig[2]);
-        if a < -tol || b < -tol || c < -tol {
-            return Err(format!(
-                "inertia is not positive-definite (principal moments {a:.6e}, {b:.6e}, {c:.6e})"
-            ));
-        }
-        if a + b < c - tol || a + c < b - tol || b + c < a - tol {
-            return Err(format!(
-                "principal moments {a:.6e}, {b:.6e}, {c:.6e} violate the triangle inequality"
-            ));
-        }
-        Ok(())
-    }
-
-    pub(crate) fn to_body(self) -> BodyInertia {
-        BodyInertia::from_com(self.mass, &self.com, &self.inertia_com)
-    }
-
-    pub(crate) fn from_body(b: &BodyInertia) -> Inertia {
-        if b.m <= 0.0 {
-            return Inertia {
-                mass: 0.0,
-                com: Vector3::zeros(),
-                inertia_com: b.i,
-            };
-        }
-        let c = b.h / b.m;
-        let ic = b.i - b.m * (Matrix3::identity() * c.dot(&c) - c * c.transpose());
-        Inertia {
-            mass: b.m,
-            com: c,
-            inertia_com: ic,
-        }
     }
 }
 
@@ -563,6 +452,8 @@ pub struct Model {
     pub(crate) branch_pairs: Vec<(usize, usize)>,
     /// True if joint i's parent is i − 1 for all i (a serial chain).
     pub(crate) is_chain: bool,
+    /// Reflected rotor inertia per velocity coordinate (kg m² or kg).
+    pub(crate) armature: Vec<f64>,
 }
 
 impl Model {
@@ -640,35 +531,6 @@ impl Model {
     pub fn with_tip(mut self, name: &str) -> Result<Model, ModelError> {
         self.tip = self.frame_id(name)?;
         Ok(self)
-    }
-    /// Returns a copy with a point payload of `mass` at `offset` in the tip frame.
-    pub fn with_payload(&self, mass: f64, offset: Vector3<f64>) -> Result<Model, ModelError> {
-        if !mass.is_finite() || mass < 0.0 || !offset.iter().all(|x| x.is_finite()) {
-            return Err(ModelError::invalid(
-                "payload",
-                "",
-                format!("payload mass {mass} kg at {offset:?} must be finite and non-negative"),
-            ));
-        }
-        let (body, place) = self.frame_se3[self.tip];
-        if body == NO_PARENT {
-            return Err(ModelError::invalid(
-                "payload",
-                &self.frames[self.tip].name,
-                "the tip frame is fixed to the base; a payload there has no effect",
-            ));
-        }
-        let mut m = self.clone();
-        let c = place.transform_point(&offset);
-        let add = BodyInertia::from_com(mass, &c, &Matrix3::zeros());
-        m.jm[body].inertia.add_assign(&add);
-        m.joints[body].inertia = Inertia::from_body(&m.jm[body].inertia);
-        let merged = m.joints[body].inertia;
-        let jm = &mut m.jm[body];
-        jm.mass = merged.mass;
-        jm.com = merged.com;
-        jm.i_com = merged.inertia_com;
-        Ok(m)
     }
     /// A workspace sized for this model.
     pub fn data(&self) -> Data {

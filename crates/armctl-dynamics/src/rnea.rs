@@ -77,7 +77,11 @@ fn rnea_pass(
     for i in (0..m.jm.len()).rev() {
         let jm = &m.jm[i];
         let fi = d.f[i];
-        target[i] = jm.s_dot(&fi);
+        // The rotors' inertial torque (armature ⊙ q̈) acts on the joint only.
+        target[i] = match qdd {
+            Some(qdd) => jm.s_dot(&fi) + m.armature[i] * qdd[i],
+            None => jm.s_dot(&fi),
+        };
         if jm.parent != NO_PARENT {
             let fp = d.li_m_i[i].act_force(&fi);
             d.f[jm.parent].add_assign(&fp);

@@ -136,7 +136,7 @@ fn link_inertia(l: &urdf_rs::Link) -> Result<Inertia, ModelError> {
         ..inertia
     }
     .validate()
-    .map_err(bad)?;
+    .map_err(|e| ModelError::inertia("link", &l.name, e))?;
     Ok(inertia)
 }
 

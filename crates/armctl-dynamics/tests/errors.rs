@@ -99,8 +99,20 @@ fn negative_mass_names_link_and_line() {
 fn inertia_not_positive_definite() {
     let bad = INERTIAL.replace("iyy=\"0.01\"", "iyy=\"-0.01\"");
     let e = err_of(&urdf(&bad, "revolute", "0 1 0", ""));
-    assert!(matches!(e, ModelError::InvalidElement { .. }));
+    match &e {
+        ModelError::InvalidInertia { at, source } => {
+            assert_eq!((at.element.as_str(), at.name.as_str()), ("link", "link2"));
+            assert!(matches!(
+                source.as_ref(),
+                armctl_dynamics::InertiaError::NotPositive { .. }
+            ));
+        }
+        other => panic!("{other:?}"),
+    }
     assert!(e.to_string().contains("positive-definite"), "{e}");
+    // The inertia problem is the error's source (for error-chain reporting).
+    let source = std::error::Error::source(&e).expect("source");
+    assert!(source.to_string().contains("positive-definite"), "{source}");
 }
 
 #[test]

@@ -6,7 +6,6 @@
 use armctl_control::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
 use armctl_dynamics::{crba, gravity, robots};
 use armctl_sim::drive::JointDrive;
-use armctl_sim::perturb::scale_masses;
 use armctl_sim::reference::{JointSetpoint, TrajectoryReference};
 use armctl_sim::{Integrator, Plant, RigidBodyPlant, RunConfig, Runner, SensorModel};
 
@@ -14,8 +13,8 @@ use armctl_sim::{Integrator, Plant, RigidBodyPlant, RunConfig, Runner, SensorMod
 fn mass_scale_scales_inertia_and_gravity() {
     let m = robots::puma560();
     let q = [0.3, -0.5, 0.8, 0.2, -0.4, 0.6];
-    let same = scale_masses(&m, 1.0).unwrap();
-    let double = scale_masses(&m, 2.0).unwrap();
+    let same = m.scale_masses(1.0).unwrap();
+    let double = m.scale_masses(2.0).unwrap();
     let (mut d0, mut d1, mut d2) = (m.data(), same.data(), double.data());
     let m0 = crba(&m, &mut d0, &q).unwrap().clone();
     let g0 = gravity(&m, &mut d0, &q).unwrap().clone();

@@ -190,7 +190,9 @@ fn true_model(nominal: &Model, p: &PlantSpec) -> Result<Model, SimError> {
     let scale = positive("plant.mass_scale", p.mass_scale.unwrap_or(1.0))?;
     let mut m = nominal.clone();
     if scale != 1.0 {
-        m = crate::perturb::scale_masses(&m, scale).map_err(|e| invalid("plant.mass_scale", e))?;
+        m = m
+            .scale_masses(scale)
+            .map_err(|e| invalid("plant.mass_scale", e.to_string()))?;
     }
     if payload > 0.0 {
         let off = p.payload_offset_m.unwrap_or([0.0; 3]);
