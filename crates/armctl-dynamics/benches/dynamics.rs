@@ -101,15 +101,9 @@ fn bench_robot(c: &mut Criterion, label: &str, model: &Model) {
 }
 
 fn benches(c: &mut Criterion) {
-    let dir = env!("CARGO_MANIFEST_DIR");
-    let ur5 = Model::from_urdf_file(format!("{dir}/urdf/ur5.urdf"))
-        .unwrap()
-        .with_tip("tool0")
-        .unwrap();
-    let panda = Model::from_urdf_file(format!("{dir}/urdf/panda.urdf"))
-        .unwrap()
-        .with_tip("panda_hand")
-        .unwrap();
+    // Embedded URDFs (tips tool0 and panda_hand): no source path in the binary.
+    let ur5 = armctl_dynamics::robots::ur5();
+    let panda = armctl_dynamics::robots::panda();
     bench_robot(c, "ur5", &ur5);
     bench_robot(c, "panda", &panda);
 }

@@ -1,11 +1,12 @@
-//! Load the UR5 from its URDF, then compute — allocation-free on one
+//! Load the UR5 (the URDF embedded in the library, `robots::ur5()`; any
+//! URDF file loads the same way with `Model::from_urdf_file`), then compute — allocation-free on one
 //! preallocated workspace — the tip pose and Jacobian, M(q), g(q), C(q, q̇)q̇,
 //! inverse and forward dynamics.
 //!
 //! Run: `cargo run -p armctl-dynamics --example ur5_dynamics`
 
 use armctl_dynamics::{
-    aba, coriolis_times_qd, crba, frame_jacobian, frame_pose, frame_position_jacobian, gravity, rnea, Model,
+    aba, coriolis_times_qd, crba, frame_jacobian, frame_pose, frame_position_jacobian, gravity, rnea,
     ReferenceFrame,
 };
 
@@ -16,8 +17,7 @@ fn fmt(v: &[f64]) -> String {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/ur5.urdf");
-    let model = Model::from_urdf_file(urdf)?.with_tip("tool0")?;
+    let model = armctl_dynamics::robots::ur5().with_tip("tool0")?;
     println!(
         "{}: {} joints, moving mass {:.3} kg, tip '{}'",
         model.name(),

@@ -1,6 +1,7 @@
 //! Built-in robots, each with its source: the PUMA 560 and the Stanford arm
 //! of Corke's Robotics Toolbox (RTB), the Li–Han 3-DOF arm derived from the
-//! PUMA, and a planar 2R arm with a textbook closed form.
+//! PUMA, a planar 2R arm with a textbook closed form, and the UR5 and Panda
+//! of `example-robot-data` (URDFs embedded in the library, see `urdf/README.md`).
 //!
 //! Every number here is in SI units; the few published in inches or degrees
 //! are converted at this edge by [`inches`] and [`degrees`]. Where a published
@@ -40,8 +41,58 @@ impl DriveData {
     }
 }
 
-/// Names of all built-ins.
-pub const BUILT_IN: &[&str] = &["puma560", "stanford", "li_han_3dof", "planar_2r"];
+/// Names of all built-ins, as [`by_name`] accepts them.
+pub const BUILT_IN: &[&str] = &["puma560", "stanford", "li_han_3dof", "planar_2r", "ur5", "panda"];
+
+/// The UR5 URDF shipped with this crate (`urdf/ur5.urdf`, from
+/// `example-robot-data` 6.0.0, BSD licence), embedded in the library.
+pub const UR5_URDF: &str = include_str!("../urdf/ur5.urdf");
+
+/// The Franka Emika Panda URDF shipped with this crate (`urdf/panda.urdf`,
+/// from `example-robot-data` 6.0.0, Apache-2.0), embedded in the library.
+pub const PANDA_URDF: &str = include_str!("../urdf/panda.urdf");
+
+/// Universal Robots UR5 from the embedded [`UR5_URDF`]: 6 revolute joints,
+/// gravity (0, 0, −9.81) m/s², tip `tool0` (the flange). The same model as
+/// `Model::from_urdf_file("urdf/ur5.urdf")`, without reading a file.
+pub fn ur5() -> Model {
+    Model::from_urdf_str(UR5_URDF)
+        .and_then(|m| m.with_tip("tool0"))
+        .expect("the embedded UR5 URDF is valid (tested in tests/robots.rs)")
+}
+
+/// Franka Emika Panda from the embedded [`PANDA_URDF`]: a tree of 7 arm
+/// joints and two independent prismatic finger joints (the URDF `mimic` tag
+/// is ignored, as Pinocchio does), gravity (0, 0, −9.81) m/s², tip
+/// `panda_hand` (the file's default tip would be a finger).
+pub fn panda() -> Model {
+    Model::from_urdf_str(PANDA_URDF)
+        .and_then(|m| m.with_tip("panda_hand"))
+        .expect("the embedded Panda URDF is valid (tested in tests/robots.rs)")
+}
+
+/// A built-in robot by name (every entry of [`BUILT_IN`]; `planar_2r` with
+/// [`PLANAR_2R_DEFAULT`]). An unknown name is a [`ModelError::Invalid`]
+/// listing the built-ins.
+pub fn by_name(name: &str) -> Result<Model, ModelError> {
+    match name {
+        "puma560" => Model::from_dh("puma560", &puma560_dh(), DhConvention::Standard),
+        "stanford" => Model::from_dh("stanford", &stanford_dh(), DhConvention::Standard),
+        "li_han_3dof" => Model::from_dh("li_han_3dof", &li_han_3dof_dh(), DhConvention::Standard),
+        "planar_2r" => {
+            let (l1, l2, m1, m2) = PLANAR_2R_DEFAULT;
+            try_planar_2r(l1, l2, m1, m2)
+        }
+        "ur5" => Model::from_urdf_str(UR5_URDF)?.with_tip("tool0"),
+        "panda" => Model::from_urdf_str(PANDA_URDF)?.with_tip("panda_hand"),
+        _ => Err(ModelError::Invalid {
+            what: format!(
+                "unknown model `{name}`: not a built-in robot (built-ins: {})",
+                BUILT_IN.join(", ")
+            ),
+        }),
+    }
+}
 
 /// Metres from inches (the PUMA pedestal and the Stanford boom are published in inches).
 pub fn inches(x: f64) -> f64 {
@@ -491,33 +542,25 @@ pub fn try_planar_2r(l1: f64, l2: f64, m1: f64, m2: f64) -> Result<Model, ModelE
 /// 1 m, m₁ = m₂ = 1 kg.
 pub const PLANAR_2R_DEFAULT: (f64, f64, f64, f64) = (1.0, 1.0, 1.0, 1.0);
 
-/// A built-in by name (`puma560`, `stanford`, `li_han_3dof`, `planar_2r`
-/// with [`PLANAR_2R_DEFAULT`]), or a URDF path. A name that is neither a
-/// built-in nor an existing file is a [`ModelError`] listing the built-ins.
+/// A built-in by name (see [`by_name`]), or a URDF path. A name that is
+/// neither a built-in nor an existing file is a [`ModelError`] listing the
+/// built-ins.
 pub fn by_name_or_path(spec: &str) -> Result<Model, ModelError> {
-    match spec {
-        "puma560" => Model::from_dh("puma560", &puma560_dh(), DhConvention::Standard),
-        "stanford" => Model::from_dh("stanford", &stanford_dh(), DhConvention::Standard),
-        "li_han_3dof" => Model::from_dh("li_han_3dof", &li_han_3dof_dh(), DhConvention::Standard),
-        "planar_2r" => {
-            let (l1, l2, m1, m2) = PLANAR_2R_DEFAULT;
-            try_planar_2r(l1, l2, m1, m2)
-        }
-        _ => {
-            let path = std::path::Path::new(spec);
-            let looks_like_path = spec.contains(std::path::MAIN_SEPARATOR)
-                || spec.contains('/')
-                || path.extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
-            if path.is_file() || looks_like_path {
-                Model::from_urdf_file(path)
-            } else {
-                Err(ModelError::Invalid {
-                    what: format!(
-                        "unknown model `{spec}`: not a file and not a built-in robot (built-ins: {})",
-                        BUILT_IN.join(", ")
-                    ),
-                })
-            }
-        }
+    if BUILT_IN.contains(&spec) {
+        return by_name(spec);
+    }
+    let path = std::path::Path::new(spec);
+    let looks_like_path = spec.contains(std::path::MAIN_SEPARATOR)
+        || spec.contains('/')
+        || path.extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
+    if path.is_file() || looks_like_path {
+        Model::from_urdf_file(path)
+    } else {
+        Err(ModelError::Invalid {
+            what: format!(
+                "unknown model `{spec}`: not a file and not a built-in robot (built-ins: {})",
+                BUILT_IN.join(", ")
+            ),
+        })
     }
 }

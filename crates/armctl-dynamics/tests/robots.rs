@@ -2,7 +2,8 @@
 //! Corke's Robotics Toolbox (`tests/fixtures/puma560_rtb.jsonl`, every
 //! output), the Stanford arm against RTB (`stanford_rtb.jsonl`) and
 //! hand-computed poses, the Li–Han arm against hand-computed poses,
-//! masses and the Li–Han singular configuration, and `by_name_or_path`.
+//! masses and the Li–Han singular configuration, `by_name`/`by_name_or_path`,
+//! and the embedded UR5/Panda against the URDF files.
 
 mod common;
 
@@ -269,6 +270,49 @@ fn every_builtin_by_name_and_unknown_names_are_typed_errors() {
     // A URDF path loads.
     let ur5 = robots::by_name_or_path(concat!(env!("CARGO_MANIFEST_DIR"), "/urdf/ur5.urdf")).unwrap();
     assert_eq!(ur5.nv(), 6);
+}
+
+#[test]
+fn by_name_covers_every_builtin_and_rejects_others() {
+    assert!(BUILT_IN.contains(&"ur5") && BUILT_IN.contains(&"panda"));
+    for name in BUILT_IN {
+        let model = robots::by_name(name).unwrap();
+        assert_eq!(model, robots::by_name_or_path(name).unwrap(), "{name}");
+    }
+    assert_eq!(robots::by_name("puma560").unwrap(), robots::puma560());
+    assert_eq!(robots::by_name("stanford").unwrap(), robots::stanford());
+    assert_eq!(robots::by_name("li_han_3dof").unwrap(), robots::li_han_3dof());
+    assert_eq!(robots::by_name("ur5").unwrap(), robots::ur5());
+    assert_eq!(robots::by_name("panda").unwrap(), robots::panda());
+    // A path is not a name.
+    let err = robots::by_name("urdf/ur5.urdf").unwrap_err();
+    assert!(matches!(err, ModelError::Invalid { .. }), "{err:?}");
+}
+
+/// The embedded URDFs are the bundled files: same model as loading the
+/// file (the embedded ones have their documented tips).
+#[test]
+fn embedded_ur5_and_panda_equal_the_file_loaded_models() {
+    let dir = env!("CARGO_MANIFEST_DIR");
+    let ur5 = Model::from_urdf_file(format!("{dir}/urdf/ur5.urdf")).unwrap();
+    assert_eq!(ur5.frames()[ur5.tip()].name, "tool0", "the file's default tip");
+    assert_eq!(robots::ur5(), ur5);
+    let panda = Model::from_urdf_file(format!("{dir}/urdf/panda.urdf"))
+        .unwrap()
+        .with_tip("panda_hand")
+        .unwrap();
+    assert_eq!(robots::panda(), panda);
+    assert_eq!(robots::ur5().nv(), 6);
+    assert_eq!(robots::panda().nv(), 9);
+    // And the text itself is the file's.
+    assert_eq!(
+        robots::UR5_URDF,
+        std::fs::read_to_string(format!("{dir}/urdf/ur5.urdf")).unwrap()
+    );
+    assert_eq!(
+        robots::PANDA_URDF,
+        std::fs::read_to_string(format!("{dir}/urdf/panda.urdf")).unwrap()
+    );
 }
 
 #[test]
