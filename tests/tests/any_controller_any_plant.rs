@@ -9,7 +9,7 @@
 //! finite metrics, the hand brought near the end point, and the log sized as
 //! planned.
 
-use armctl_sim::scenario::{build, load_str, run_built};
+use armctl_scenario::{build, load_str, run_built};
 use std::path::Path;
 
 const PLANTS: &[(&str, &str)] = &[

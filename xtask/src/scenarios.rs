@@ -1,10 +1,10 @@
 //! Running the scenario files of `xtask/scenarios/` through the simulator's
-//! public scenario API (`armctl_sim::scenario::{load_with_overrides, run}`),
+//! public scenario API (`armctl_scenario::{load_with_overrides, run}`),
 //! writing their logs, and reading series out of a log for figures.
 
 use crate::model::{Ctx, Outcome, RunFailure};
+use armctl_scenario as scenario;
 use armctl_sim::log::{Layout, Log};
-use armctl_sim::scenario;
 use std::path::PathBuf;
 
 /// A dotted-key override of a scenario value.

@@ -20,7 +20,7 @@ fn every_scenario_parses() {
     let files = scenario_files();
     assert!(files.len() >= 15, "{} scenario files", files.len());
     for f in files {
-        if let Err(e) = armctl_sim::scenario::load(&f) {
+        if let Err(e) = armctl_scenario::load(&f) {
             panic!("{}: {e}", f.display());
         }
     }

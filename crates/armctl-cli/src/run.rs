@@ -6,9 +6,9 @@
 
 use crate::CliError;
 use armctl_plot::{Figure, Panel, Series};
+use armctl_scenario::{self as scenario, sweep::parse_override};
 use armctl_sim::log::{Layout, Log};
 use armctl_sim::runner::Observer;
-use armctl_sim::scenario::{self, sweep::parse_override};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 

@@ -4,7 +4,7 @@
 //! summary in `DIR/summary.json`. Exit status 1 if any run failed.
 
 use crate::CliError;
-use armctl_sim::scenario::sweep;
+use armctl_scenario::sweep;
 use std::path::PathBuf;
 
 const USAGE: &str = "armctl sweep FILE.toml... --out DIR";

@@ -7,58 +7,48 @@
 //!
 //! `cargo bench -p armctl-sim --bench throughput`
 
+use armctl_control::{ComputedTorque, Controller};
 use armctl_dynamics::{aba, robots, Model};
 use armctl_sim::runner::NoObserver;
-use armctl_sim::scenario::{build, load_str};
-use armctl_sim::{Plant, RigidBodyPlant};
+use armctl_sim::{Plant, RigidBodyPlant, RunConfig, Runner, TrajectoryReference};
+use armctl_trajectory::QuinticJoint;
 use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::DVector;
 use std::hint::black_box;
-use std::path::Path;
-
-fn scenario(robot: &str, q_target: &str) -> String {
-    format!(
-        r#"
-[robot]
-model = "{robot}"
-[plant]
-dt_s = 0.0025
-integrator = "rk4"
-[controller]
-kind = "computed_torque"
-period_s = 0.016
-[controller.pd]
-kp = 100.0
-kv = 20.0
-[reference]
-path = "joint_quintic"
-q_target = {q_target}
-duration_s = 1.0
-[sim]
-duration_s = 1.0
-"#
-    )
-}
 
 fn ur5_path() -> String {
     concat!(env!("CARGO_MANIFEST_DIR"), "/../armctl-dynamics/urdf/ur5.urdf").to_string()
 }
 
 fn closed_loop(c: &mut Criterion) {
-    let q6 = "[0.3, -0.4, 0.5, 0.2, 0.3, -0.2]";
-    for (name, robot) in [("puma560", "puma560".to_string()), ("ur5", ur5_path())] {
-        let text = scenario(&robot, q6);
-        let loaded = load_str(&text, name, Path::new(".")).unwrap();
-        let mut built = build(&loaded).unwrap();
-        let q0: Vec<f64> = built.runner.plant.q().to_vec();
-        let zeros = vec![0.0; q0.len()];
-        let mut log = built.runner.new_log();
+    let q_target = [0.3, -0.4, 0.5, 0.2, 0.3, -0.2];
+    for (name, model) in [
+        ("puma560", robots::puma560()),
+        ("ur5", Model::from_urdf_file(ur5_path()).unwrap()),
+    ] {
+        // computed torque (kp 100, kv 20) at 16 ms on the free arm, RK4 at
+        // 2.5 ms, a 1 s rest-to-rest quintic from zero to `q_target`
+        let n = model.nv();
+        let path =
+            QuinticJoint::rest_to_rest(&DVector::zeros(n), &DVector::from_row_slice(&q_target), 1.0).unwrap();
+        let controller = ComputedTorque::new(model.clone(), 0.016, &[100.0; 6], &[20.0; 6]).unwrap();
+        let plant = free_plant(model);
+        let mut runner = Runner::new(
+            plant,
+            controller,
+            TrajectoryReference::joint(path),
+            RunConfig::new(0.0025, 1.0),
+        )
+        .unwrap();
+        let q0 = vec![0.0; n];
+        let mut log = runner.new_log();
         // one simulated second (400 plant steps, 63 controller samples) per iteration
         c.bench_function(&format!("closed_loop_1s/{name}"), |b| {
             b.iter(|| {
-                built.runner.plant.set_state(0.0, &q0, &zeros).unwrap();
-                built.runner.controller.reset();
-                log = built.runner.new_log();
-                built.runner.run_into(&mut log, &mut NoObserver).unwrap();
+                runner.plant.set_state(0.0, &q0, &q0).unwrap();
+                runner.controller.reset();
+                log = runner.new_log();
+                runner.run_into(&mut log, &mut NoObserver).unwrap();
                 black_box(log.len())
             })
         });

@@ -1,6 +1,7 @@
 //! Simulation of robot manipulators under digital control: plants (rigid
 //! body behind torque sources or voltage-driven DC motors), integrators,
-//! a multi-rate runner with logs and metrics, and TOML scenarios.
+//! a multi-rate runner with logs and metrics. TOML scenarios live in
+//! `armctl-scenario`.
 //!
 //! Layering: a [`plant::Plant`] is continuous and stepped at `dt`; an
 //! `armctl_control::Controller` samples every `T = k·dt` and its command is
@@ -23,7 +24,6 @@ pub mod plant;
 pub mod reference;
 pub mod rng;
 pub mod runner;
-pub mod scenario;
 pub mod units;
 
 pub use drive::{DcMotor, JointDrive, ReflectedMotor};
@@ -35,3 +35,8 @@ pub use plant::{Plant, RigidBodyPlant, SensorModel};
 pub use reference::{ReferenceSource, TrajectoryReference};
 pub use rng::Rng;
 pub use runner::{Observer, RunConfig, RunFailure, Runner};
+
+/// The README's example, compiled and run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

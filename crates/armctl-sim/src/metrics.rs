@@ -2,11 +2,11 @@
 //! joint and hand errors, control effort, saturation, energy.
 
 use crate::log::{Layout, Log};
-use serde::Serialize;
 
 /// Metrics of a run (or a window `[t0, t1]` of it). Joint errors are in rad
 /// for revolute and m for prismatic joints, hand errors in m.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Metrics {
     /// Window start (s).
     pub t0: f64,

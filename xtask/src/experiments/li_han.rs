@@ -342,7 +342,7 @@ pub fn triangle_3dof(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
         pass: true,
         ..Outcome::default()
     };
-    let segments: Vec<&armctl_sim::scenario::WindowMetrics> = run
+    let segments: Vec<&armctl_scenario::WindowMetrics> = run
         .summary
         .parts
         .iter()

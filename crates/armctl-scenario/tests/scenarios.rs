@@ -3,7 +3,7 @@
 //! twice gives a byte-identical log; a diverging run names the time step
 //! and joint and keeps its partial log.
 
-use armctl_sim::scenario::{self, build, load_str, load_with_overrides};
+use armctl_scenario::{self as scenario, build, load_str, load_with_overrides};
 use std::path::{Path, PathBuf};
 
 fn examples_dir() -> PathBuf {

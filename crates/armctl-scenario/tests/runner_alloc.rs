@@ -7,8 +7,8 @@
 // A global allocator is unsafe by nature; this test binary is the one place we need it.
 #![allow(unsafe_code)]
 
+use armctl_scenario::{build, load_str};
 use armctl_sim::runner::NoObserver;
-use armctl_sim::scenario::{build, load_str};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::path::Path;

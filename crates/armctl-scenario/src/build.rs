@@ -4,19 +4,20 @@
 //! repeats and holds, IK conversion) and the run settings. Every check
 //! happens here, before anything runs.
 
-use super::schema::*;
-use super::Loaded;
-use crate::adapter::VoltageToTorque;
-use crate::drive::{presets, DcMotor, JointDrive};
-use crate::error::{invalid, SimError};
-use crate::integrator::Integrator;
-use crate::plant::{RigidBodyPlant, SensorModel};
-use crate::reference::{JointSetpoint, SharedJoint, TimeScaled, TrajectoryReference};
-use crate::runner::{RunConfig, Runner};
-use crate::units::{inches, pounds};
+use crate::invalid;
+use crate::schema::*;
+use crate::Loaded;
 use armctl_control as ctl;
 use armctl_control::{Actuation, Controller, ReferenceKind};
 use armctl_dynamics::{robots, JointType, Model};
+use armctl_sim::adapter::VoltageToTorque;
+use armctl_sim::drive::{presets, DcMotor, JointDrive};
+use armctl_sim::integrator::Integrator;
+use armctl_sim::plant::{RigidBodyPlant, SensorModel};
+use armctl_sim::reference::{JointSetpoint, SharedJoint, TimeScaled, TrajectoryReference};
+use armctl_sim::runner::{RunConfig, Runner};
+use armctl_sim::units::{inches, pounds};
+use armctl_sim::SimError;
 use armctl_trajectory::{self as traj, compose::SharedPath, CartesianTrajectory, JointTrajectory};
 use nalgebra::{DVector, Vector3};
 use std::sync::Arc;
@@ -190,7 +191,7 @@ fn true_model(nominal: &Model, p: &PlantSpec) -> Result<Model, SimError> {
     let scale = positive("plant.mass_scale", p.mass_scale.unwrap_or(1.0))?;
     let mut m = nominal.clone();
     if scale != 1.0 {
-        m = crate::perturb::scale_masses(&m, scale).map_err(|e| invalid("plant.mass_scale", e))?;
+        m = armctl_sim::perturb::scale_masses(&m, scale).map_err(|e| invalid("plant.mass_scale", e))?;
     }
     if payload > 0.0 {
         let off = p.payload_offset_m.unwrap_or([0.0; 3]);
@@ -1014,7 +1015,7 @@ fn compose_hand(
         }
         (Some(s), None) => positive("reference.time_scale", s)?,
         (None, Some(v)) => {
-            crate::reference::peak_speed(path.as_ref()) / positive("reference.peak_speed_m_s", v)?
+            armctl_sim::reference::peak_speed(path.as_ref()) / positive("reference.peak_speed_m_s", v)?
         }
         (None, None) => 1.0,
     };
@@ -1208,7 +1209,7 @@ fn joint_path(r: &ReferenceSpec, n: usize, q_initial: Option<&[f64]>) -> Result<
     }
     Ok(RefParts {
         cartesian: None,
-        joint: Some(Arc::new(crate::reference::HeldJoint::new(q, d + hold))),
+        joint: Some(Arc::new(armctl_sim::reference::HeldJoint::new(q, d + hold))),
         parts,
         repeats: Vec::new(),
         default_q0: Some(start),
@@ -1230,7 +1231,7 @@ pub fn build(loaded: &Loaded) -> Result<Built, SimError> {
         "short_last_step",
         &["short_last_step", "reject"],
     )? == "short_last_step";
-    crate::runner::StepPlan::new(period, dt, allow_fractional).map_err(|e| match e {
+    armctl_sim::runner::StepPlan::new(period, dt, allow_fractional).map_err(|e| match e {
         SimError::InvalidSetting { reason, .. } => invalid("controller.period_s", reason),
         other => other,
     })?;
@@ -1403,9 +1404,9 @@ pub fn build(loaded: &Loaded) -> Result<Built, SimError> {
                     format!("has {} entries, the robot has {n} joints", s.len()),
                 ))
             }
-            None => crate::ik::default_seed(&nominal),
+            None => armctl_sim::ik::default_seed(&nominal),
         };
-        let (jt, w) = crate::ik::joint_reference_with_warnings(&nominal, hand.clone(), period, &seed)
+        let (jt, w) = armctl_sim::ik::joint_reference_with_warnings(&nominal, hand.clone(), period, &seed)
             .map_err(|m| invalid("reference", format!("IK conversion of `{}`: {m}", r.path)))?;
         warnings.extend(w);
         refs.joint = Some(Arc::new(jt));
@@ -1425,7 +1426,7 @@ pub fn build(loaded: &Loaded) -> Result<Built, SimError> {
             .map(|c| Box::new(c) as Box<dyn CartesianTrajectory + Send + Sync>),
     };
     let ref_duration = {
-        use crate::reference::ReferenceSource;
+        use armctl_sim::reference::ReferenceSource;
         reference.duration()
     };
 
@@ -1447,8 +1448,8 @@ pub fn build(loaded: &Loaded) -> Result<Built, SimError> {
                 let seed = r
                     .ik_seed
                     .clone()
-                    .unwrap_or_else(|| crate::ik::default_seed(&nominal));
-                crate::ik::position_ik(&nominal, h.sample(0.0).position, &seed)
+                    .unwrap_or_else(|| armctl_sim::ik::default_seed(&nominal));
+                armctl_sim::ik::position_ik(&nominal, h.sample(0.0).position, &seed)
                     .map_err(|m| invalid("initial.q", format!("IK of the start point: {m}")))?
             }
             (None, None, None) => vec![0.0; n],
@@ -1479,7 +1480,7 @@ pub fn build(loaded: &Loaded) -> Result<Built, SimError> {
     for (i, v) in q0.iter().chain(&qd0).enumerate() {
         finite(&format!("initial state entry {i}"), *v)?;
     }
-    use crate::plant::Plant;
+    use armctl_sim::plant::Plant;
     plant.set_state(0.0, &q0, &qd0)?;
 
     let s = &sc.sim;

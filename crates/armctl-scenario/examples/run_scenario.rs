@@ -1,9 +1,9 @@
 //! Runs a scenario file and prints its summary: the library path the CLI's
 //! `armctl run` and the reproduce harness use.
 //!
-//! `cargo run -p armctl-sim --example run_scenario -- examples/puma560_computed_torque.toml`
+//! `cargo run -p armctl-scenario --example run_scenario -- examples/puma560_computed_torque.toml`
 
-use armctl_sim::scenario;
+use armctl_scenario as scenario;
 
 fn main() {
     let path = std::env::args().nth(1).unwrap_or_else(|| {

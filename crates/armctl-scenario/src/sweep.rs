@@ -15,8 +15,8 @@
 //! or lists files: `scenarios = ["a.toml", "b.toml"]`. Any other TOML file
 //! given to a sweep is a single scenario.
 
-use super::{load_with_overrides, run, Summary};
-use crate::error::SimError;
+use crate::{load_with_overrides, run, Summary};
+use armctl_sim::SimError;
 use rayon::prelude::*;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -106,7 +106,7 @@ pub fn jobs_from_files(files: &[PathBuf]) -> Result<Vec<Job>, SimError> {
             let at = e
                 .span()
                 .map(|s| {
-                    let (l, c) = super::line_col(&text, s.start);
+                    let (l, c) = crate::line_col(&text, s.start);
                     format!(":{l}:{c}")
                 })
                 .unwrap_or_default();

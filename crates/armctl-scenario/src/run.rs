@@ -2,13 +2,13 @@
 //! reports need (whole run, halves, reference parts, repeats, settling,
 //! extra windows), plus the status and error of a failed run.
 
-use super::build::{build, Built, Part};
-use super::Loaded;
-use crate::error::SimError;
-use crate::log::{Layout, Log};
-use crate::metrics::Metrics;
-use crate::plant::Plant;
-use crate::runner::Observer;
+use crate::build::{build, Built, Part};
+use crate::Loaded;
+use armctl_sim::log::{Layout, Log};
+use armctl_sim::metrics::Metrics;
+use armctl_sim::plant::Plant;
+use armctl_sim::runner::Observer;
+use armctl_sim::SimError;
 use serde::Serialize;
 
 /// Metrics of one labelled window.
@@ -93,7 +93,7 @@ impl Outcome {
 /// Loads nothing, builds and runs `loaded`; a build error is returned as `Err`
 /// (nothing ran); a run failure is an `Ok` outcome with `status != "ok"`.
 pub fn run(loaded: &Loaded) -> Result<Outcome, SimError> {
-    run_observed(loaded, &mut crate::runner::NoObserver)
+    run_observed(loaded, &mut armctl_sim::runner::NoObserver)
 }
 
 /// [`run`] with an observer (e.g. a progress bar).

@@ -1,7 +1,11 @@
 //! Scenarios: a TOML file describing robot, plant, controller, reference and
 //! run settings ([`schema`]), loaded with precise errors ([`load`]),
 //! validated and built into runnable parts ([`build()`]), and run into a log
-//! and a summary ([`run()`]). `docs/scenarios.md` documents every key.
+//! and a summary ([`run()`]); many of them in parallel ([`sweep`]).
+//! `docs/scenarios.md` documents every key.
+
+// Index loops over joints read like the settings they check.
+#![allow(clippy::needless_range_loop)]
 
 pub mod build;
 pub mod run;
@@ -12,7 +16,15 @@ pub use build::{build, Built, Part};
 pub use run::{run, run_built, run_observed, Outcome, Summary, WindowMetrics};
 pub use schema::Scenario;
 
-use crate::error::SimError;
+/// An invalid setting, named by its key.
+pub(crate) fn invalid(what: impl Into<String>, reason: impl Into<String>) -> SimError {
+    SimError::InvalidSetting {
+        what: what.into(),
+        reason: reason.into(),
+    }
+}
+
+use armctl_sim::SimError;
 use std::path::{Path, PathBuf};
 
 /// Line and column (1-based) of byte `offset` in `text`.
@@ -124,6 +136,11 @@ fn finish(scenario: Scenario, origin: &str, base_dir: &Path) -> Result<Loaded, S
         base_dir: base_dir.to_path_buf(),
     })
 }
+
+/// The README's example, compiled and run as a doctest.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
 
 #[cfg(test)]
 mod tests {
