@@ -413,7 +413,7 @@ fn guarded_siso_stc_on_the_stanford_arm_stays_finite_for_1e5_samples() {
         let est = c.estimate(j).unwrap();
         assert!(est.iter().all(|x| x.is_finite()));
         assert!(est[1] >= 5e-3, "joint {j}: b̂⁰ = {} left its floor", est[1]);
-        let tr = armctl_estimation::RecursiveEstimator::covariance_trace(c.estimator(j).unwrap());
+        let tr = c.estimator(j).unwrap().covariance_trace();
         assert!(
             tr.is_finite() && tr <= 4.0e4 * (1.0 + 1e-9),
             "joint {j}: tr P = {tr}"

@@ -73,9 +73,9 @@ fn main() -> Result<(), armctl_estimation::EstimationError> {
         guarded.update(&phi, v)?;
         ud.update(&phi, v)?;
         directional.update(&phi, v)?;
-        let rep = literal.update(&phi, v)?;
-        if rep.status != UpdateStatus::Applied && first_breakdown.is_none() {
-            first_breakdown = Some((k, rep.status));
+        let status = literal.update(&phi, v)?;
+        if status != UpdateStatus::Applied && first_breakdown.is_none() {
+            first_breakdown = Some((k, status));
         }
         if k % 100 == 0 && k <= n_excited || k % 4000 == 0 || k == n_excited + n_idle - 1 {
             let f = |t: &[f64]| format!("[{:7.4} {:7.4} {:7.4} {:7.4}]", t[0], t[1], t[2], t[3]);

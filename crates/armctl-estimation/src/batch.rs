@@ -165,13 +165,7 @@ impl BatchLeastSquares {
         let cols: Vec<usize> = (0..self.p).collect();
         let outs: Vec<usize> = (0..self.m).collect();
         let (theta, condition, rms) = self.solve_subset(&cols, &outs, options)?;
-        Ok(BatchSolution {
-            theta,
-            n_regressors: self.p,
-            n_outputs: self.m,
-            condition,
-            rms_residual: rms,
-        })
+        Ok(self.solution(theta, condition, rms))
     }
 
     /// Structured solve (Koivo–Guo (25)–(28)): output i regresses only on
@@ -204,13 +198,17 @@ impl BatchLeastSquares {
             rms[i] = r[0];
             condition = condition.max(c);
         }
-        Ok(BatchSolution {
+        Ok(self.solution(theta, condition, rms))
+    }
+
+    fn solution(&self, theta: Vec<f64>, condition: f64, rms_residual: Vec<f64>) -> BatchSolution {
+        BatchSolution {
             theta,
             n_regressors: self.p,
             n_outputs: self.m,
             condition,
-            rms_residual: rms,
-        })
+            rms_residual,
+        }
     }
 
     fn solve_subset(

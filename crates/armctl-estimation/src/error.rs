@@ -141,5 +141,7 @@ impl fmt::Display for EstimationError {
     }
 }
 
-#[cfg(feature = "std")]
-impl std::error::Error for EstimationError {}
+/// The lowest cause of any error chain that reaches the estimators (no
+/// variant wraps another error), so `source()` is `None`. `core::error`,
+/// so `no_std` users have it too.
+impl core::error::Error for EstimationError {}

@@ -107,6 +107,44 @@ where
     Ok(())
 }
 
+/// The constants of one estimator's forgetting step, resolved once at
+/// construction (the divisions and products that do not change per sample).
+#[derive(Debug, Clone, Copy)]
+pub struct Forget {
+    /// Exponential or directional.
+    pub mode: Forgetting,
+    /// μ.
+    pub mu: f64,
+    /// 1/μ.
+    pub inv_mu: f64,
+    /// Absolute trace ceiling (∞ if none).
+    pub ceiling: f64,
+    /// ceiling · μ, the threshold on tr[P − ggᵀ/(μ + r)].
+    pub ceiling_mu: f64,
+}
+
+impl Forget {
+    pub(crate) fn new(mode: Forgetting, mu: f64, ceiling: f64) -> Self {
+        Self {
+            mode,
+            mu,
+            inv_mu: 1.0 / mu,
+            ceiling,
+            ceiling_mu: ceiling * mu,
+        }
+    }
+
+    /// A plain measurement update (μ = 1, no ceiling): what the second and
+    /// later rows of a multi-row sample use, so that the information of one
+    /// sample of q rows is R(k) = μ R(k−1) + Σ φᵢφᵢᵀ (forgetting once per
+    /// sample, not once per row). The trace cannot grow in such a step, so no
+    /// ceiling is needed.
+    #[allow(dead_code)] // the multi-row (vector-output) update builds on it
+    pub(crate) fn unit() -> Self {
+        Self::new(Forgetting::Exponential, 1.0, f64::INFINITY)
+    }
+}
+
 /// The scalar part of one forgetting step, shared by the covariance and UD
 /// forms. With g = P(k−1)φ and r = φᵀP(k−1)φ the new covariance is
 ///
@@ -115,13 +153,21 @@ where
 ///
 /// and the gain of Koivo–Guo (11) is P(k)φ = kscale · g.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Plan {
+pub struct Plan {
+    /// Weight of the measurement update (Bierman's "noise variance").
     pub alpha0: f64,
+    /// Factor on P(k−1).
     pub scale: f64,
+    /// Positive rank-one term added after the measurement update
+    /// (directional forgetting's Agee–Turner step).
     pub extra: f64,
+    /// Coefficient of g gᵀ in the covariance form.
     pub coef: f64,
+    /// P(k)φ = kscale · g.
     pub kscale: f64,
+    /// The forgetting factor actually used.
     pub mu_eff: f64,
+    /// The trace ceiling limited the forgetting.
     pub ceiling_active: bool,
 }
 
@@ -130,56 +176,22 @@ const NO_EXCITATION: f64 = 1e-300;
 
 /// Plan one step. `trace` = tr P(k−1), `gg` = gᵀg. Returns `None` if the
 /// inputs show a broken covariance (r < 0 or non-finite).
-pub(crate) fn plan(
-    forgetting: Forgetting,
-    mu: f64,
-    ceiling: f64,
-    r: f64,
-    trace: f64,
-    gg: f64,
-) -> Option<Plan> {
+#[inline]
+pub(crate) fn plan(f: &Forget, r: f64, trace: f64, gg: f64) -> Option<Plan> {
     if !(r >= 0.0) || !r.is_finite() || !gg.is_finite() || !trace.is_finite() {
         return None;
     }
-    match forgetting {
+    let mu = f.mu;
+    match f.mode {
         Forgetting::Exponential => {
-            // Koivo–Guo (12): P(k) = [P − g gᵀ/(μ + r)] / μ. Two independent
-            // divisions on the common path (they dominate the latency at p = 4).
+            // Koivo–Guo (12): P(k) = [P − g gᵀ/(μ + r)] / μ. One division on
+            // the common path (1/μ is resolved at construction).
             let inv_den = 1.0 / (mu + r);
             let tr_minus = trace - gg * inv_den;
-            if tr_minus > ceiling * mu {
-                // Trace ceiling: an exact RLS step with the forgetting factor
-                // μ_eff ∈ (μ, 1] for which tr P(k) = C, i.e.
-                // tr[P − ggᵀ/(μ_eff + r)]/μ_eff = C ⇔
-                // C μ_eff² + (C r − T) μ_eff + (‖g‖² − r T) = 0, whose
-                // constant term is ≤ 0 (‖Pφ‖² ≤ λ_max φᵀPφ ≤ T r): one
-                // positive root, taken in the cancellation-free form.
-                let (a, b, c) = (ceiling, ceiling * r - trace, gg - r * trace);
-                let disc = sqrt((b * b - 4.0 * a * c).max(0.0));
-                let root = if b <= 0.0 {
-                    (disc - b) / (2.0 * a)
-                } else {
-                    (2.0 * c) / (-b - disc)
-                };
-                // Not finite / not above μ only through rounding: fall back to 1.
-                let mu_eff = if root.is_finite() && root > mu {
-                    root.min(1.0)
-                } else {
-                    1.0
-                };
-                let scale = 1.0 / mu_eff;
-                let inv_den = 1.0 / (mu_eff + r);
-                return Some(Plan {
-                    alpha0: mu_eff,
-                    scale,
-                    extra: 0.0,
-                    coef: scale * inv_den,
-                    kscale: inv_den,
-                    mu_eff,
-                    ceiling_active: true,
-                });
+            if tr_minus > f.ceiling_mu {
+                return Some(capped(f.ceiling, r, trace, gg, mu));
             }
-            let scale = 1.0 / mu;
+            let scale = f.inv_mu;
             Some(Plan {
                 alpha0: mu,
                 scale,
@@ -190,48 +202,86 @@ pub(crate) fn plan(
                 ceiling_active: false,
             })
         }
-        Forgetting::Directional => {
-            if r <= NO_EXCITATION {
-                // Nothing to learn and nothing to forget along φ ≈ 0.
-                return Some(Plan {
-                    alpha0: 1.0,
-                    scale: 1.0,
-                    extra: 0.0,
-                    coef: 0.0,
-                    kscale: 1.0 / (mu + r),
-                    mu_eff: mu,
-                    ceiling_active: false,
-                });
-            }
-            // R(k) = R(k−1) + ε φφᵀ with ε = 1 − (1 − μ)/r, so by
-            // Sherman–Morrison P(k) = P − ε g gᵀ/(1 + ε r), 1 + ε r = μ + r.
-            let den = mu + r;
-            let eps = 1.0 - (1.0 - mu) / r;
-            let coef = eps / den;
-            if trace - coef * gg > ceiling {
-                // No room to forget: plain μ = 1 measurement update.
-                let den1 = 1.0 + r;
-                return Some(Plan {
-                    alpha0: 1.0,
-                    scale: 1.0,
-                    extra: 0.0,
-                    coef: 1.0 / den1,
-                    kscale: 1.0 / den1,
-                    mu_eff: 1.0,
-                    ceiling_active: true,
-                });
-            }
-            Some(Plan {
-                alpha0: 1.0,
-                scale: 1.0,
-                // 1/(1+r) − ε/(μ+r) = (1−μ) / (r (1+r) (μ+r)) ≥ 0
-                extra: (1.0 - mu) / (r * (1.0 + r) * den),
-                coef,
-                kscale: 1.0 / den,
-                mu_eff: mu,
-                ceiling_active: false,
-            })
-        }
+        Forgetting::Directional => Some(directional(f, r, trace, gg)),
+    }
+}
+
+/// Trace ceiling: an exact RLS step with the forgetting factor
+/// μ_eff ∈ (μ, 1] for which tr P(k) = C, i.e.
+/// tr[P − ggᵀ/(μ_eff + r)]/μ_eff = C ⇔
+/// C μ_eff² + (C r − T) μ_eff + (‖g‖² − r T) = 0, whose constant term is
+/// ≤ 0 (‖Pφ‖² ≤ λ_max φᵀPφ ≤ T r): one positive root, taken in the
+/// cancellation-free form.
+#[cold]
+fn capped(ceiling: f64, r: f64, trace: f64, gg: f64, mu: f64) -> Plan {
+    let (a, b, c) = (ceiling, ceiling * r - trace, gg - r * trace);
+    let disc = sqrt((b * b - 4.0 * a * c).max(0.0));
+    let root = if b <= 0.0 {
+        (disc - b) / (2.0 * a)
+    } else {
+        (2.0 * c) / (-b - disc)
+    };
+    // Not finite / not above μ only through rounding: fall back to 1.
+    let mu_eff = if root.is_finite() && root > mu {
+        root.min(1.0)
+    } else {
+        1.0
+    };
+    let scale = 1.0 / mu_eff;
+    let inv_den = 1.0 / (mu_eff + r);
+    Plan {
+        alpha0: mu_eff,
+        scale,
+        extra: 0.0,
+        coef: scale * inv_den,
+        kscale: inv_den,
+        mu_eff,
+        ceiling_active: true,
+    }
+}
+
+/// Directional forgetting (Kulhavý 1987; Bittanti, Bolzern & Campi 1990).
+fn directional(f: &Forget, r: f64, trace: f64, gg: f64) -> Plan {
+    let mu = f.mu;
+    if r <= NO_EXCITATION {
+        // Nothing to learn and nothing to forget along φ ≈ 0.
+        return Plan {
+            alpha0: 1.0,
+            scale: 1.0,
+            extra: 0.0,
+            coef: 0.0,
+            kscale: 1.0 / (mu + r),
+            mu_eff: mu,
+            ceiling_active: false,
+        };
+    }
+    // R(k) = R(k−1) + ε φφᵀ with ε = 1 − (1 − μ)/r, so by
+    // Sherman–Morrison P(k) = P − ε g gᵀ/(1 + ε r), 1 + ε r = μ + r.
+    let den = mu + r;
+    let eps = 1.0 - (1.0 - mu) / r;
+    let coef = eps / den;
+    if trace - coef * gg > f.ceiling {
+        // No room to forget: plain μ = 1 measurement update.
+        let den1 = 1.0 + r;
+        return Plan {
+            alpha0: 1.0,
+            scale: 1.0,
+            extra: 0.0,
+            coef: 1.0 / den1,
+            kscale: 1.0 / den1,
+            mu_eff: 1.0,
+            ceiling_active: true,
+        };
+    }
+    Plan {
+        alpha0: 1.0,
+        scale: 1.0,
+        // 1/(1+r) − ε/(μ+r) = (1−μ) / (r (1+r) (μ+r)) ≥ 0
+        extra: (1.0 - mu) / (r * (1.0 + r) * den),
+        coef,
+        kscale: 1.0 / den,
+        mu_eff: mu,
+        ceiling_active: false,
     }
 }
 

@@ -31,6 +31,14 @@ pub enum UpdateStatus {
     Skipped(SkipReason),
 }
 
+impl UpdateStatus {
+    /// Whether the sample was used.
+    #[inline]
+    pub fn is_applied(&self) -> bool {
+        *self == UpdateStatus::Applied
+    }
+}
+
 /// Report of one estimator update (Koivo–Guo (11)–(12)).
 ///
 /// For multi-output estimators the residual fields hold the entry of largest

@@ -10,11 +10,11 @@
 //! |S_i| × |S_i| covariance (a shared P is impossible when the subsets
 //! differ, as they do for the diagonal B matrices of (25)).
 
+use crate::common::{check_index, check_len};
 use crate::error::EstimationError;
 use crate::guards::ParamBound;
-use crate::multi::MultiOutputEstimator;
 use crate::report::{EstimatorStats, SkipReason, UpdateReport, UpdateStatus};
-use crate::RecursiveEstimator;
+use crate::traits::{EstimatorDiagnostics, MultiOutputDiagnostics, MultiOutputEstimator, RecursiveEstimator};
 
 /// Number of regressor entries of the block model (28):
 /// φ(k−1) = [v(k−2) (6); u(k−1) (6); u(k−2) (6); 1].
@@ -44,10 +44,11 @@ pub fn koivo_guo_block_selection(output: usize) -> Option<[usize; 6]> {
 /// [`MultiOutputEstimator`] trait.
 ///
 /// Generic over the single-output estimator `E` (covariance or UD form,
-/// fixed or dynamic size), so each output keeps its own guards, forgetting
-/// and projection bounds. Non-finite entries only skip the outputs whose
-/// subset contains them; the per-output reports are in
-/// [`last_reports`](Self::last_reports). No allocation per update.
+/// fixed or dynamic size, or a user's own [`RecursiveEstimator`]), so each
+/// output keeps its own guards, forgetting and projection bounds. Non-finite
+/// entries only skip the outputs whose subset contains them; the per-output
+/// reports are [`output_report`](Self::output_report) (when `E` also
+/// implements [`EstimatorDiagnostics`]). No allocation per update.
 #[derive(Debug, Clone)]
 pub struct StructuredRls<E: RecursiveEstimator> {
     n_regressors: usize,
@@ -56,9 +57,8 @@ pub struct StructuredRls<E: RecursiveEstimator> {
     /// Θ̂ column-major, n_regressors × m, structural zeros exactly zero.
     theta: Vec<f64>,
     sub: Vec<f64>,
-    prior: Vec<f64>,
-    post: Vec<f64>,
-    reports: Vec<UpdateReport>,
+    /// Per-output status of the last update, regressor indices in the full φ.
+    status: Vec<UpdateStatus>,
     updated: bool,
 }
 
@@ -90,14 +90,10 @@ impl<E: RecursiveEstimator> StructuredRls<E> {
             estimators,
             theta: vec![0.0; n_regressors * m],
             sub: vec![0.0; max_len],
-            prior: vec![0.0; m],
-            post: vec![0.0; m],
-            reports: vec![UpdateReport::skipped(SkipReason::NumericalBreakdown, 1.0); m],
+            status: vec![UpdateStatus::Applied; m],
             updated: false,
         };
-        for i in 0..m {
-            me.scatter(i);
-        }
+        me.sync();
         Ok(me)
     }
 
@@ -148,22 +144,25 @@ impl<E: RecursiveEstimator> StructuredRls<E> {
         self.selections.iter().map(Vec::len).sum()
     }
 
-    /// Per-output reports of the last update (one per output; empty before
-    /// the first update).
-    pub fn last_reports(&self) -> &[UpdateReport] {
-        if self.updated {
-            &self.reports
-        } else {
-            &[]
-        }
-    }
-
     fn scatter(&mut self, i: usize) {
         let p = self.n_regressors;
         let th = self.estimators[i].parameters();
         for (k, &j) in self.selections[i].iter().enumerate() {
             self.theta[j + i * p] = th[k];
         }
+    }
+}
+
+impl<E: RecursiveEstimator + EstimatorDiagnostics> StructuredRls<E> {
+    /// The report of output `i` in the last update (`None` before the first
+    /// update or for `i` out of range), regressor indices in the full φ.
+    pub fn output_report(&self, i: usize) -> Option<UpdateReport> {
+        if !self.updated {
+            return None;
+        }
+        let mut rep = self.estimators.get(i)?.last_report()?;
+        rep.status = self.status[i];
+        Some(rep)
     }
 }
 
@@ -202,12 +201,83 @@ impl<E: RecursiveEstimator> MultiOutputEstimator for StructuredRls<E> {
         self.estimators.len()
     }
 
-    fn update(&mut self, phi: &[f64], y: &[f64]) -> Result<UpdateReport, EstimationError> {
+    fn update(&mut self, phi: &[f64], y: &[f64]) -> Result<UpdateStatus, EstimationError> {
         let m = self.estimators.len();
-        crate::common::check_len("regressor", self.n_regressors, phi.len())?;
-        crate::common::check_len("targets", m, y.len())?;
-        let mut overall: Option<UpdateReport> = None;
-        let (mut prior, mut post) = (0.0f64, 0.0f64);
+        check_len("regressor", self.n_regressors, phi.len())?;
+        check_len("targets", m, y.len())?;
+        let mut overall = UpdateStatus::Applied;
+        for i in 0..m {
+            let sel = &self.selections[i];
+            let sub = &mut self.sub[..sel.len()];
+            for (s, &j) in sub.iter_mut().zip(sel) {
+                *s = phi[j];
+            }
+            // Report indices in the full φ and the output's own index, not
+            // the subset's.
+            let status = match self.estimators[i].update(sub, y[i])? {
+                UpdateStatus::Applied => {
+                    self.scatter(i);
+                    UpdateStatus::Applied
+                }
+                UpdateStatus::Skipped(SkipReason::NonFiniteRegressor { index }) => {
+                    UpdateStatus::Skipped(SkipReason::NonFiniteRegressor { index: sel[index] })
+                }
+                UpdateStatus::Skipped(SkipReason::NonFiniteTarget { .. }) => {
+                    UpdateStatus::Skipped(SkipReason::NonFiniteTarget { output: i })
+                }
+                skipped => skipped,
+            };
+            self.status[i] = status;
+            if overall == UpdateStatus::Applied {
+                overall = status;
+            }
+        }
+        self.updated = true;
+        Ok(overall)
+    }
+
+    fn parameters(&self) -> &[f64] {
+        &self.theta
+    }
+
+    fn set_bound(
+        &mut self,
+        regressor: usize,
+        output: usize,
+        bound: ParamBound,
+    ) -> Result<(), EstimationError> {
+        check_index("output", output, self.estimators.len())?;
+        let Some(local) = self.selections[output].iter().position(|&j| j == regressor) else {
+            return Err(EstimationError::InvalidSetting {
+                what: "bound on a structural zero (regressor index)",
+                value: regressor as f64,
+            });
+        };
+        self.estimators[output].set_bound(local, bound)?;
+        self.scatter(output);
+        Ok(())
+    }
+
+    fn reset(&mut self) {
+        for e in &mut self.estimators {
+            e.reset();
+        }
+        self.sync();
+        self.status.fill(UpdateStatus::Applied);
+        self.updated = false;
+    }
+}
+
+impl<E: RecursiveEstimator + EstimatorDiagnostics> MultiOutputDiagnostics for StructuredRls<E> {
+    /// The outputs' reports combined: status `Applied` if every output was
+    /// updated, else the first output's reason for skipping; over the
+    /// updated outputs, the residuals of largest magnitude, the largest
+    /// excitation, the smallest effective forgetting factor and any guard
+    /// activity.
+    fn last_report(&self) -> Option<UpdateReport> {
+        if !self.updated {
+            return None;
+        }
         let mut agg = UpdateReport {
             status: UpdateStatus::Applied,
             prior_residual: 0.0,
@@ -218,84 +288,29 @@ impl<E: RecursiveEstimator> MultiOutputEstimator for StructuredRls<E> {
             projected: false,
             covariance_reset: false,
         };
-        for i in 0..m {
-            let sel = &self.selections[i];
-            let sub = &mut self.sub[..sel.len()];
-            for (s, &j) in sub.iter_mut().zip(sel) {
-                *s = phi[j];
-            }
-            let mut rep = self.estimators[i].update(sub, y[i])?;
-            // Report regressor indices in the full φ, not the subset.
-            if let UpdateStatus::Skipped(SkipReason::NonFiniteRegressor { index }) = rep.status {
-                rep.status = UpdateStatus::Skipped(SkipReason::NonFiniteRegressor { index: sel[index] });
-            }
-            if let UpdateStatus::Skipped(SkipReason::NonFiniteTarget { .. }) = rep.status {
-                rep.status = UpdateStatus::Skipped(SkipReason::NonFiniteTarget { output: i });
-            }
-            self.reports[i] = rep;
-            if rep.is_applied() {
-                self.prior[i] = rep.prior_residual;
-                self.post[i] = rep.posterior_residual;
-                if rep.prior_residual.abs() > prior.abs() {
-                    prior = rep.prior_residual;
+        for (i, &status) in self.status.iter().enumerate() {
+            if status != UpdateStatus::Applied {
+                if agg.status == UpdateStatus::Applied {
+                    agg.status = status;
                 }
-                if rep.posterior_residual.abs() > post.abs() {
-                    post = rep.posterior_residual;
-                }
-                agg.excitation = agg.excitation.max(rep.excitation);
-                agg.effective_forgetting = agg.effective_forgetting.min(rep.effective_forgetting);
-                agg.ceiling_active |= rep.ceiling_active;
-                agg.projected |= rep.projected;
-                agg.covariance_reset |= rep.covariance_reset;
-                self.scatter(i);
-            } else if overall.is_none() {
-                overall = Some(rep);
+                continue;
             }
+            let Some(rep) = self.estimators[i].last_report() else {
+                continue;
+            };
+            if rep.prior_residual.abs() > agg.prior_residual.abs() {
+                agg.prior_residual = rep.prior_residual;
+            }
+            if rep.posterior_residual.abs() > agg.posterior_residual.abs() {
+                agg.posterior_residual = rep.posterior_residual;
+            }
+            agg.excitation = agg.excitation.max(rep.excitation);
+            agg.effective_forgetting = agg.effective_forgetting.min(rep.effective_forgetting);
+            agg.ceiling_active |= rep.ceiling_active;
+            agg.projected |= rep.projected;
+            agg.covariance_reset |= rep.covariance_reset;
         }
-        self.updated = true;
-        agg.prior_residual = prior;
-        agg.posterior_residual = post;
-        if let Some(first_skip) = overall {
-            agg.status = first_skip.status;
-        }
-        Ok(agg)
-    }
-
-    fn parameters(&self) -> &[f64] {
-        &self.theta
-    }
-
-    fn prior_residuals(&self) -> &[f64] {
-        &self.prior
-    }
-
-    fn posterior_residuals(&self) -> &[f64] {
-        &self.post
-    }
-
-    fn set_bound(
-        &mut self,
-        regressor: usize,
-        output: usize,
-        bound: ParamBound,
-    ) -> Result<(), EstimationError> {
-        let m = self.estimators.len();
-        if output >= m {
-            return Err(EstimationError::IndexOutOfRange {
-                what: "output",
-                index: output,
-                len: m,
-            });
-        }
-        let Some(local) = self.selections[output].iter().position(|&j| j == regressor) else {
-            return Err(EstimationError::InvalidSetting {
-                what: "bound on a structural zero (regressor index)",
-                value: regressor as f64,
-            });
-        };
-        self.estimators[output].set_bound(local, bound)?;
-        self.scatter(output);
-        Ok(())
+        Some(agg)
     }
 
     fn stats(&self) -> EstimatorStats {
@@ -310,5 +325,17 @@ impl<E: RecursiveEstimator> MultiOutputEstimator for StructuredRls<E> {
             s.resets += t.resets;
         }
         s
+    }
+
+    fn prior_residual(&self, output: usize) -> Option<f64> {
+        self.output_report(output)
+            .filter(UpdateReport::is_applied)
+            .map(|r| r.prior_residual)
+    }
+
+    fn posterior_residual(&self, output: usize) -> Option<f64> {
+        self.output_report(output)
+            .filter(UpdateReport::is_applied)
+            .map(|r| r.posterior_residual)
     }
 }

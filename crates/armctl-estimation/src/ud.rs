@@ -10,31 +10,26 @@
 //! well-conditioned data (tested to 1e-10).
 //!
 //! Directional forgetting is a Bierman measurement update followed by an
-//! Agee–Turner positive rank-one update, so no step subtracts.
+//! Agee–Turner positive rank-one update, so no step subtracts. Only the
+//! covariance kernels live here: the update path, construction and guards
+//! are the ones every form shares (`update.rs`, `estimator.rs`).
 
 use nalgebra::allocator::Allocator;
-use nalgebra::{Const, DefaultAllocator, Dim, OMatrix, OVector};
+use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1};
 
-use crate::common::{check_len, Core};
-use crate::error::EstimationError;
-use crate::guards::{Guards, ParamBound};
-use crate::linalg::{check_symmetric, first_non_finite, plan, udu_factor};
-use crate::report::{EstimatorStats, SkipReason, UpdateReport, UpdateStatus};
-use crate::RecursiveEstimator;
+use crate::estimator::form::FormOps;
+use crate::estimator::{CovarianceForm, OutputShape, Rls};
+use crate::linalg::Plan;
 
-/// Single-output RLS with forgetting in Bierman UD form.
-///
-/// Same model, update and guards as [`Rls`](crate::Rls). Cost per update:
-/// about 1.5 p² multiply–adds for the Bierman sweep plus p² for g = Pφ and
-/// the trace the guards need (the trace is skipped when no guard needs it),
-/// no allocation.
+/// P(k) = U D Uᵀ (U unit upper triangular, D diagonal positive), propagated
+/// by Bierman's measurement update. Cost per update: about 1.5 p²
+/// multiply–adds for the Bierman sweep plus p² for g = Pφ and p² for the
+/// trace the guards need.
 #[derive(Debug, Clone)]
-pub struct UdRls<D: Dim>
+pub struct UdFactors<D: Dim>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    core: Core<D>,
-    theta: OVector<f64, D>,
     u: OMatrix<f64, D, D>,
     d: OVector<f64, D>,
     u0: OMatrix<f64, D, D>,
@@ -46,108 +41,13 @@ where
     b: OVector<f64, D>,
 }
 
-/// Fixed-size UD-form RLS with `N` parameters (no heap, `no_std`).
-pub type FixedUdRls<const N: usize> = UdRls<Const<N>>;
-
-/// Run-time-size UD-form RLS.
-#[cfg(feature = "std")]
-pub type DynUdRls = UdRls<nalgebra::Dyn>;
-
-impl<D: Dim> UdRls<D>
+impl<D: Dim> UdFactors<D>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    /// Build with P(0) = `p0_scale` · I.
-    pub fn new(
-        mu: f64,
-        theta0: OVector<f64, D>,
-        p0_scale: f64,
-        guards: Guards,
-    ) -> Result<Self, EstimationError> {
-        if !(p0_scale.is_finite() && p0_scale > 0.0) {
-            return Err(EstimationError::NotPositiveDefinite {
-                index: 0,
-                value: p0_scale,
-            });
-        }
-        let (dim, _) = theta0.shape_generic();
-        let p0 = OMatrix::<f64, D, D>::from_diagonal_element_generic(dim, dim, p0_scale);
-        Self::with_covariance(mu, theta0, p0, guards)
-    }
-
-    /// Build with a full symmetric positive definite P(0), factored once as
-    /// U D Uᵀ.
-    pub fn with_covariance(
-        mu: f64,
-        theta0: OVector<f64, D>,
-        mut p0: OMatrix<f64, D, D>,
-        guards: Guards,
-    ) -> Result<Self, EstimationError> {
-        let (dim, _) = theta0.shape_generic();
-        check_len("initial covariance rows", theta0.len(), p0.nrows())?;
-        check_len("initial covariance columns", theta0.len(), p0.ncols())?;
-        if let Some(i) = first_non_finite(theta0.as_slice()) {
-            return Err(EstimationError::InvalidSetting {
-                what: "initial estimate",
-                value: theta0[i],
-            });
-        }
-        check_symmetric(&mut p0)?;
-        let mut u = p0.clone();
-        let mut d = theta0.clone();
-        udu_factor(&p0, &mut u, &mut d)?;
-        let core = Core::new(dim, mu, guards, p0.trace())?;
-        let z = OVector::<f64, D>::zeros_generic(dim, nalgebra::U1);
-        Ok(Self {
-            core,
-            theta: theta0,
-            u0: u.clone(),
-            d0: d.clone(),
-            u,
-            d,
-            f: z.clone(),
-            v: z.clone(),
-            g: z.clone(),
-            b: z,
-        })
-    }
-
-    /// The current estimate θ̂(k) as a vector.
-    pub fn theta(&self) -> &OVector<f64, D> {
-        &self.theta
-    }
-
-    /// The unit upper triangular factor U of P(k) = U D Uᵀ.
-    pub fn factor_u(&self) -> &OMatrix<f64, D, D> {
-        &self.u
-    }
-
-    /// The diagonal factor D of P(k) = U D Uᵀ.
-    pub fn factor_d(&self) -> &OVector<f64, D> {
-        &self.d
-    }
-
-    /// P(k) = U D Uᵀ assembled into a new matrix (allocates for dynamic
-    /// sizes; for inspection, not for the per-sample path).
-    pub fn covariance(&self) -> OMatrix<f64, D, D> {
-        let mut p = self.u.clone();
-        let n = self.theta.len();
-        for i in 0..n {
-            for j in 0..n {
-                p[(i, j)] = self.entry(i, j);
-            }
-        }
-        p
-    }
-
-    /// The absolute trace ceiling in force (∞ if none).
-    pub fn trace_ceiling(&self) -> f64 {
-        self.core.ceiling
-    }
-
     #[inline]
-    fn entry(&self, i: usize, j: usize) -> f64 {
-        let n = self.theta.len();
+    fn entry_of(&self, i: usize, j: usize) -> f64 {
+        let n = self.d.len();
         let mut s = 0.0;
         for k in i.max(j)..n {
             s += self.u[(i, k)] * self.d[k] * self.u[(j, k)];
@@ -156,8 +56,8 @@ where
     }
 
     #[inline]
-    fn trace(&self) -> f64 {
-        let n = self.theta.len();
+    fn trace_of(&self) -> f64 {
+        let n = self.d.len();
         let mut t = 0.0;
         for j in 0..n {
             let mut col = 0.0;
@@ -169,27 +69,11 @@ where
         t
     }
 
-    fn restore_initial(&mut self) {
-        self.u.copy_from(&self.u0);
-        self.d.copy_from(&self.d0);
-        self.core.stats.resets += 1;
-    }
-
-    fn breakdown(&mut self) -> UpdateReport {
-        self.core.stats.breakdowns += 1;
-        let mut rep = UpdateReport::skipped(SkipReason::NumericalBreakdown, self.core.mu);
-        if self.core.guards.reset.on_breakdown {
-            self.restore_initial();
-            rep.covariance_reset = true;
-        }
-        rep
-    }
-
     /// Bierman's measurement update with "noise variance" `alpha0`:
     /// U D Uᵀ ← P − g gᵀ/(alpha0 + r), using f = Uᵀφ, v = D f.
     #[inline]
     fn bierman(&mut self, alpha0: f64) {
-        let n = self.theta.len();
+        let n = self.d.len();
         let mut alpha = alpha0;
         for j in 0..n {
             let fj = self.f[j];
@@ -211,7 +95,7 @@ where
     /// a = g (copied into scratch `b`).
     #[inline]
     fn agee_turner(&mut self, c: f64) {
-        let n = self.theta.len();
+        let n = self.d.len();
         self.b.copy_from(&self.g);
         let mut c = c;
         for j in (0..n).rev() {
@@ -229,75 +113,30 @@ where
     }
 }
 
-impl<const N: usize> UdRls<Const<N>> {
-    /// Convenience constructor from an array: P(0) = `p0_scale` · I.
-    pub fn from_array(
-        mu: f64,
-        theta0: [f64; N],
-        p0_scale: f64,
-        guards: Guards,
-    ) -> Result<Self, EstimationError> {
-        Self::new(mu, OVector::<f64, Const<N>>::from(theta0), p0_scale, guards)
-    }
-}
+impl<D: Dim> CovarianceForm<D> for UdFactors<D> where DefaultAllocator: Allocator<D> + Allocator<D, D> {}
 
-#[cfg(feature = "std")]
-impl UdRls<nalgebra::Dyn> {
-    /// Convenience constructor from a slice: P(0) = `p0_scale` · I.
-    pub fn from_slice(
-        mu: f64,
-        theta0: &[f64],
-        p0_scale: f64,
-        guards: Guards,
-    ) -> Result<Self, EstimationError> {
-        if theta0.is_empty() {
-            return Err(EstimationError::DimensionMismatch {
-                what: "initial estimate",
-                expected: 1,
-                got: 0,
-            });
-        }
-        Self::new(mu, nalgebra::DVector::from_column_slice(theta0), p0_scale, guards)
-    }
-}
-
-impl<D: Dim> RecursiveEstimator for UdRls<D>
+impl<D: Dim> FormOps<D> for UdFactors<D>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    fn n_params(&self) -> usize {
-        self.theta.len()
+    fn from_initial(_p0: OMatrix<f64, D, D>, u: OMatrix<f64, D, D>, d: OVector<f64, D>) -> Self {
+        let (dim, _) = d.shape_generic();
+        let z = OVector::<f64, D>::zeros_generic(dim, U1);
+        Self {
+            u0: u.clone(),
+            d0: d.clone(),
+            u,
+            d,
+            f: z.clone(),
+            v: z.clone(),
+            g: z.clone(),
+            b: z,
+        }
     }
 
-    fn parameters(&self) -> &[f64] {
-        self.theta.as_slice()
-    }
-
-    fn update(&mut self, phi: &[f64], y: f64) -> Result<UpdateReport, EstimationError> {
-        let n = self.theta.len();
-        check_len("regressor", n, phi.len())?;
-        let mu = self.core.mu;
-        if let Some(index) = first_non_finite(phi) {
-            self.core.stats.skipped_non_finite += 1;
-            return Ok(UpdateReport::skipped(
-                SkipReason::NonFiniteRegressor { index },
-                mu,
-            ));
-        }
-        if !y.is_finite() {
-            self.core.stats.skipped_non_finite += 1;
-            return Ok(UpdateReport::skipped(
-                SkipReason::NonFiniteTarget { output: 0 },
-                mu,
-            ));
-        }
-
-        let mut yhat = 0.0;
-        for i in 0..n {
-            yhat += self.theta[i] * phi[i];
-        }
-        let e = y - yhat;
-
+    #[inline]
+    fn gain(&mut self, phi: &[f64]) -> (f64, f64, f64) {
+        let n = self.d.len();
         // f = Uᵀφ, v = D f, r = fᵀv = φᵀPφ.
         let mut r = 0.0;
         for j in 0..n {
@@ -319,125 +158,85 @@ where
             self.g[i] = s;
             gg += s * s;
         }
-        let trace = self.trace();
-        let Some(pl) = plan(self.core.guards.forgetting, mu, self.core.ceiling, r, trace, gg) else {
-            return Ok(self.breakdown());
-        };
+        (r, gg, self.trace_of())
+    }
 
-        // Pre-check overflow before touching state (D only shrinks in the
-        // Bierman sweep, then is scaled; Agee–Turner adds at most extra·gᵢ²).
-        let step = pl.kscale * e;
-        for i in 0..n {
-            let grow = self.d[i] * pl.scale + pl.extra * self.g[i] * self.g[i];
-            if !grow.is_finite() || !(self.d[i] > 0.0) || !(step * self.g[i]).is_finite() {
-                return Ok(self.breakdown());
-            }
+    #[inline]
+    fn g(&self) -> &[f64] {
+        self.g.as_slice()
+    }
+
+    #[inline]
+    fn precheck(&mut self, pl: &Plan, step_bound: f64) -> bool {
+        // D only shrinks in the Bierman sweep, then is scaled; Agee–Turner
+        // adds at most extra·gᵢ².
+        let mut ok = true;
+        for (&di, &gi) in self.d.iter().zip(self.g.iter()) {
+            let grow = di * pl.scale + pl.extra * gi * gi;
+            ok &= grow.is_finite() && di > 0.0 && (step_bound * gi).is_finite();
         }
+        ok
+    }
 
+    #[inline]
+    fn commit(&mut self, pl: &Plan) -> bool {
         if pl.coef != 0.0 || pl.scale != 1.0 {
             self.bierman(pl.alpha0);
             if pl.scale != 1.0 {
-                for j in 0..n {
-                    self.d[j] *= pl.scale;
+                for dj in self.d.iter_mut() {
+                    *dj *= pl.scale;
                 }
             }
             if pl.extra > 0.0 {
                 self.agee_turner(pl.extra);
             }
         }
-        for i in 0..n {
-            self.theta[i] += step * self.g[i];
-        }
-        // Post-check (should never trigger after the pre-check): a factor
-        // that left the positive finite range is replaced by P(0).
-        let mut broken = false;
-        for j in 0..n {
-            broken |= !(self.d[j] > 0.0) || !self.d[j].is_finite();
-        }
+        let broken = self.d.iter().any(|&dj| !(dj > 0.0) || !dj.is_finite());
         if broken {
-            self.core.stats.breakdowns += 1;
-            self.restore_initial();
+            self.restore();
         }
+        broken
+    }
 
-        let projected = self.core.project(&mut self.theta);
-        let mut post = y;
+    #[inline]
+    fn trace(&self) -> f64 {
+        self.trace_of()
+    }
+
+    fn entry(&self, i: usize, j: usize) -> f64 {
+        self.entry_of(i, j)
+    }
+
+    fn restore(&mut self) {
+        self.u.copy_from(&self.u0);
+        self.d.copy_from(&self.d0);
+    }
+}
+
+impl<D: Dim, O: OutputShape> Rls<D, UdFactors<D>, O>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D> + Allocator<D, O::Dim> + Allocator<O::Dim>,
+{
+    /// The unit upper triangular factor U of P(k) = U D Uᵀ.
+    pub fn factor_u(&self) -> &OMatrix<f64, D, D> {
+        &self.form.u
+    }
+
+    /// The diagonal factor D of P(k) = U D Uᵀ.
+    pub fn factor_d(&self) -> &OVector<f64, D> {
+        &self.form.d
+    }
+
+    /// P(k) = U D Uᵀ assembled into a new matrix (allocates for dynamic
+    /// sizes; for inspection, not for the per-sample path).
+    pub fn covariance(&self) -> OMatrix<f64, D, D> {
+        let mut p = self.form.u.clone();
+        let n = self.form.d.len();
         for i in 0..n {
-            post -= self.theta[i] * phi[i];
+            for j in 0..n {
+                p[(i, j)] = self.form.entry_of(i, j);
+            }
         }
-
-        let stats = &mut self.core.stats;
-        stats.applied += 1;
-        stats.ceiling_hits += pl.ceiling_active as u64;
-        stats.projections += projected as u64;
-        let new_trace = if self.core.guards.reset.trace_below.is_some() {
-            self.trace()
-        } else {
-            f64::INFINITY
-        };
-        let reset = self.core.wants_reset(e, new_trace);
-        if reset {
-            self.restore_initial();
-        }
-        Ok(UpdateReport {
-            status: UpdateStatus::Applied,
-            prior_residual: e,
-            posterior_residual: post,
-            excitation: r,
-            effective_forgetting: pl.mu_eff,
-            ceiling_active: pl.ceiling_active,
-            projected,
-            covariance_reset: reset || broken,
-        })
-    }
-
-    fn predict(&self, phi: &[f64]) -> Result<f64, EstimationError> {
-        check_len("regressor", self.theta.len(), phi.len())?;
-        Ok(self.theta.iter().zip(phi).map(|(a, b)| a * b).sum())
-    }
-
-    fn set_parameters(&mut self, theta: &[f64]) -> Result<(), EstimationError> {
-        check_len("parameters", self.theta.len(), theta.len())?;
-        if let Some(i) = first_non_finite(theta) {
-            return Err(EstimationError::InvalidSetting {
-                what: "parameter value",
-                value: theta[i],
-            });
-        }
-        self.theta.as_mut_slice().copy_from_slice(theta);
-        self.core.project(&mut self.theta);
-        Ok(())
-    }
-
-    fn set_bound(&mut self, index: usize, bound: ParamBound) -> Result<(), EstimationError> {
-        self.core.set_bound(index, bound, &mut self.theta)
-    }
-
-    fn bound(&self, index: usize) -> Option<ParamBound> {
-        self.core.bound(index)
-    }
-
-    fn forgetting_factor(&self) -> f64 {
-        self.core.mu
-    }
-
-    fn guards(&self) -> &Guards {
-        &self.core.guards
-    }
-
-    fn covariance_trace(&self) -> f64 {
-        self.trace()
-    }
-
-    fn covariance_entry(&self, row: usize, col: usize) -> Option<f64> {
-        let n = self.theta.len();
-        (row < n && col < n).then(|| self.entry(row, col))
-    }
-
-    fn reset_covariance(&mut self) {
-        self.restore_initial();
-    }
-
-    fn stats(&self) -> &EstimatorStats {
-        &self.core.stats
+        p
     }
 }

@@ -14,8 +14,9 @@ fn capped_step_is_exact_rls_with_the_reported_forgetting_factor_hand_case() {
     // 2 μ² + 0·μ + (1 − 2) = 0 ⇒ μ_eff = 1/√2 (the old rule gave 2/3).
     let mut cov = FixedRls::<2>::from_array(0.5, [0.0, 0.0], 1.0, Guards::default()).unwrap();
     let mut ud = FixedUdRls::<2>::from_array(0.5, [0.0, 0.0], 1.0, Guards::default()).unwrap();
-    let rc = cov.update(&[1.0, 0.0], 3.0).unwrap();
-    let ru = ud.update(&[1.0, 0.0], 3.0).unwrap();
+    cov.update(&[1.0, 0.0], 3.0).unwrap();
+    ud.update(&[1.0, 0.0], 3.0).unwrap();
+    let (rc, ru) = (cov.last_report().unwrap(), ud.last_report().unwrap());
     let mu = std::f64::consts::FRAC_1_SQRT_2;
     for rep in [rc, ru] {
         assert!(rep.ceiling_active);
@@ -53,7 +54,8 @@ fn capped_steps_match_the_textbook_update_with_mu_eff() {
         let p = *est.covariance();
         let th = *est.theta();
         let f = Vector3::from(phi);
-        let rep = est.update(&phi, y).unwrap();
+        est.update(&phi, y).unwrap();
+        let rep = est.last_report().unwrap();
         ud.update(&phi, y).unwrap();
         let tr = est.covariance().trace();
         assert!(tr <= ceiling * (1.0 + 1e-12), "k = {k}: tr P = {tr}");

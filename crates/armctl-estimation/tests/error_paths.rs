@@ -3,8 +3,9 @@
 
 use armctl_estimation::{
     koivo_guo_block_selection, BatchLeastSquares, BatchMethod, BatchOptions, DynMultiRls, DynRls,
-    EstimationError, FixedMultiRls, FixedRls, FixedUdRls, Guards, MultiOutputEstimator, ParamBound,
-    RecursiveEstimator, ResetPolicy, SkipReason, StructuredRls, TraceCeiling, UpdateStatus,
+    EstimationError, EstimatorDiagnostics, FixedMultiRls, FixedRls, FixedUdRls, Guards,
+    MultiOutputDiagnostics, MultiOutputEstimator, ParamBound, RecursiveEstimator, ResetPolicy, SkipReason,
+    StructuredRls, TraceCeiling, UpdateReport, UpdateStatus,
 };
 use nalgebra::{DMatrix, SMatrix};
 
@@ -82,12 +83,13 @@ fn multi_output_skips_and_errors() {
     let before = est.parameters().to_vec();
     let r = est.update(&[1.0, 2.0, 3.0], &[1.0, f64::NAN]).unwrap();
     assert_eq!(
-        r.status,
+        r,
         UpdateStatus::Skipped(SkipReason::NonFiniteTarget { output: 1 })
     );
+    assert_eq!(est.prior_residual(0), None, "no residual from a skipped sample");
     let r = est.update(&[1.0, f64::NEG_INFINITY, 3.0], &[1.0, 1.0]).unwrap();
     assert_eq!(
-        r.status,
+        r,
         UpdateStatus::Skipped(SkipReason::NonFiniteRegressor { index: 1 })
     );
     assert_eq!(est.parameters(), &before[..]);
@@ -119,19 +121,26 @@ fn structured_skips_only_affected_outputs() {
     let mut est =
         StructuredRls::koivo_guo_block(|_, th| FixedRls::<6>::from_array(0.95, th, 1e4, Guards::default()))
             .unwrap();
-    assert!(est.last_reports().is_empty());
+    assert!(est.last_report().is_none() && est.output_report(0).is_none());
     let mut phi = [0.1; 19];
     phi[18] = 1.0;
     // v(k−2) of joint 5 (group 2) is NaN: outputs 3..6 skip, 0..3 update.
     phi[4] = f64::NAN;
     let r = est.update(&phi, &[0.1; 6]).unwrap();
     assert_eq!(
-        r.status,
+        r,
         UpdateStatus::Skipped(SkipReason::NonFiniteRegressor { index: 4 })
     );
-    let reps = est.last_reports();
+    assert_eq!(est.last_report().unwrap().status, r);
+    let reps: Vec<UpdateReport> = (0..6).map(|i| est.output_report(i).unwrap()).collect();
     assert!(reps[..3].iter().all(|r| r.is_applied()));
     assert!(reps[3..].iter().all(|r| !r.is_applied()));
+    // Skips are reported with the index in the full φ, not the subset.
+    assert_eq!(
+        reps[3].status,
+        UpdateStatus::Skipped(SkipReason::NonFiniteRegressor { index: 4 })
+    );
+    assert!(est.prior_residual(0).is_some() && est.prior_residual(3).is_none());
     // Structural zeros cannot be bounded; free parameters can.
     assert!(est.set_bound(6 + 1, 0, ParamBound::FREE).is_err()); // u_1 in output 0
     est.set_bound(6, 0, ParamBound::at_least(0.2)).unwrap(); // b⁰ of joint 1
@@ -231,8 +240,8 @@ fn covariance_reset_policies_fire() {
     let mut est = FixedRls::<2>::from_array(0.99, [0.0; 2], 100.0, g).unwrap();
     let mut resets = 0;
     for k in 0..100 {
-        let r = est.update(&[1.0, (k as f64).sin()], 1.0).unwrap();
-        resets += r.covariance_reset as u32;
+        est.update(&[1.0, (k as f64).sin()], 1.0).unwrap();
+        resets += est.last_report().unwrap().covariance_reset as u32;
     }
     assert_eq!(resets, 10);
     let g = Guards::default().with_reset(ResetPolicy {
@@ -244,13 +253,13 @@ fn covariance_reset_policies_fire() {
         est.update(&[1.0, (k as f64).sin()], 1.0).unwrap();
     }
     assert!(est.covariance_trace() < 1.0);
-    let r = est.update(&[1.0, 0.5], 100.0).unwrap();
-    assert!(r.covariance_reset);
+    est.update(&[1.0, 0.5], 100.0).unwrap();
+    assert!(est.last_report().unwrap().covariance_reset);
     assert_eq!(est.covariance_trace(), 200.0);
 }
 
 /// A skipped sample leaves θ̂ and P bit-identical, in every form and size.
-fn skip_is_a_no_op<E: RecursiveEstimator>(mut est: E) {
+fn skip_is_a_no_op<E: RecursiveEstimator + EstimatorDiagnostics>(mut est: E) {
     for k in 0..20 {
         let x = k as f64;
         est.update(&[x.sin(), x.cos(), 1.0], 0.3 * x.sin()).unwrap();

@@ -29,8 +29,8 @@ fn run(guards: Guards, mu: f64, seed: u64, steps: usize, sparse: bool, expect_ce
             };
         }
         let y = truth.iter().zip(phi).map(|(t, p)| t * p).sum::<f64>() + 0.01 * rnd();
-        let ra = a.update(&phi, y).unwrap();
-        let rb = b.update(&phi, y).unwrap();
+        assert_eq!(a.update(&phi, y).unwrap(), b.update(&phi, y).unwrap());
+        let (ra, rb) = (a.last_report().unwrap(), b.last_report().unwrap());
         assert_eq!(ra.status, rb.status);
         assert_eq!(ra.ceiling_active, rb.ceiling_active, "step {k}");
         for (x, z) in a.parameters().iter().zip(b.parameters()) {

@@ -9,8 +9,9 @@ use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use armctl_estimation::{
-    DynMultiRls, DynRls, DynUdRls, FixedMultiRls, FixedRls, FixedUdRls, Guards, MultiOutputEstimator,
-    ParamBound, RecursiveEstimator, ResetPolicy, StructuredRls, TraceCeiling,
+    DynMultiRls, DynRls, DynUdRls, EstimatorDiagnostics, FixedMultiRls, FixedRls, FixedUdRls, Guards,
+    MultiOutputDiagnostics, MultiOutputEstimator, ParamBound, RecursiveEstimator, ResetPolicy, StructuredRls,
+    TraceCeiling,
 };
 
 struct Counting;
@@ -86,25 +87,26 @@ fn guard_sets() -> [Guards; 4] {
     ]
 }
 
-fn exercise<E: RecursiveEstimator>(mut est: E) -> E {
+fn exercise<E: RecursiveEstimator + EstimatorDiagnostics>(mut est: E) -> E {
     est.set_bound(0, ParamBound::at_least(0.1)).unwrap();
     let p = est.n_params();
     let mut phi = vec![0.0; p];
     let n = allocations_during(|| {
         for k in 0..200 {
             let y = script(p, k, &mut phi);
-            let rep = est.update(&phi, y).unwrap();
-            std::hint::black_box(rep);
+            let status = est.update(&phi, y).unwrap();
+            std::hint::black_box((status, est.last_report()));
             std::hint::black_box(est.predict(&phi).unwrap());
         }
-        est.reset_covariance();
     });
     assert_eq!(n, 0, "{} allocations in {} updates", n, 200);
     assert!(est.stats().projections > 0);
+    assert_eq!(allocations_during(|| est.reset()), 0, "reset allocates");
+    assert_eq!(est.stats().applied, 0);
     est
 }
 
-fn exercise_multi<E: MultiOutputEstimator>(mut est: E) {
+fn exercise_multi<E: MultiOutputEstimator + MultiOutputDiagnostics>(mut est: E) {
     let (p, m) = (est.n_regressors(), est.n_outputs());
     let mut phi = vec![0.0; p];
     let mut y = vec![0.0; m];
@@ -116,8 +118,10 @@ fn exercise_multi<E: MultiOutputEstimator>(mut est: E) {
                 *yi = t + i as f64;
             }
             std::hint::black_box(est.update(&phi, &y).unwrap());
+            std::hint::black_box((est.last_report(), est.prior_residual(m - 1)));
             est.predict_into(&phi, &mut pred).unwrap();
         }
+        est.reset();
     });
     assert_eq!(n, 0, "{n} allocations in multi-output updates");
 }

@@ -29,12 +29,13 @@ fn non_finite_input_is_skipped_and_reported() {
     let mut est = FixedRls::<2>::from_array(0.99, [1.0, 2.0], 100.0, Guards::default()).unwrap();
     let r = est.update(&[f64::NAN, 1.0], 1.0).unwrap();
     assert_eq!(
-        r.status,
+        r,
         UpdateStatus::Skipped(SkipReason::NonFiniteRegressor { index: 0 })
     );
+    assert_eq!(est.last_report().unwrap().status, r);
     let r = est.update(&[1.0, 1.0], f64::INFINITY).unwrap();
     assert_eq!(
-        r.status,
+        r,
         UpdateStatus::Skipped(SkipReason::NonFiniteTarget { output: 0 })
     );
     assert_eq!(est.parameters(), &[1.0, 2.0]);

@@ -5,7 +5,9 @@
 
 mod common;
 
-use armctl_estimation::{FixedRls, FixedUdRls, Guards, RecursiveEstimator, SkipReason, UpdateStatus};
+use armctl_estimation::{
+    EstimatorDiagnostics, FixedRls, FixedUdRls, Guards, RecursiveEstimator, SkipReason, UpdateStatus,
+};
 use common::is_spd;
 
 const MU: f64 = 0.95;
@@ -16,11 +18,11 @@ const STEPS: usize = 1_000_000;
 /// constant input (φ = [0, u, u, 1], one direction only).
 const AT_REST: [[f64; 4]; 2] = [[0.0; 4], [0.0, 2.0, 2.0, 1.0]];
 
-fn check_bounded<E: RecursiveEstimator>(mut est: E, phi: [f64; 4], y: f64) {
+fn check_bounded<E: RecursiveEstimator + EstimatorDiagnostics>(mut est: E, phi: [f64; 4], y: f64) {
     let ceiling = 4.0 * P0;
     for k in 0..STEPS {
-        let rep = est.update(&phi, y).unwrap();
-        assert!(rep.is_applied(), "step {k}: {:?}", rep.status);
+        let status = est.update(&phi, y).unwrap();
+        assert!(status.is_applied(), "step {k}: {status:?}");
         if k % 50_000 == 0 || k == STEPS - 1 {
             let tr = est.covariance_trace();
             assert!(
@@ -68,7 +70,7 @@ fn default_guards_keep_p_bounded_spd_for_a_million_idle_samples() {
 /// The unguarded (paper-literal) update: tr P(k) = tr P(0) μ⁻ᵏ exactly while
 /// it is representable, then the overflow is detected and every further
 /// sample is refused with `NumericalBreakdown`; θ̂ never becomes NaN.
-fn check_blow_up<E: RecursiveEstimator>(mut est: E) {
+fn check_blow_up<E: RecursiveEstimator + EstimatorDiagnostics>(mut est: E) {
     let tr0 = est.covariance_trace();
     // tr P(0) μ⁻ᵏ = 4e4 μ⁻ᵏ exceeds f64::MAX ≈ 1.8e308 after
     // ln(1.8e308 / 4e4) / ln(1/0.95) ≈ 13 631 samples.
@@ -76,8 +78,10 @@ fn check_blow_up<E: RecursiveEstimator>(mut est: E) {
     let mut first_breakdown = None;
     let mut frozen: Option<(f64, Vec<f64>)> = None;
     for k in 1..=20_000usize {
-        let rep = est.update(&[0.0; 4], 0.5).unwrap();
-        match rep.status {
+        let status = est.update(&[0.0; 4], 0.5).unwrap();
+        let rep = est.last_report().unwrap();
+        assert_eq!(rep.status, status);
+        match status {
             UpdateStatus::Applied => {
                 assert!(first_breakdown.is_none(), "applied after breakdown at {k}");
                 if k % 1000 == 0 {
@@ -125,8 +129,8 @@ fn reset_on_breakdown_recovers() {
     let mut est = FixedRls::<4>::from_array(MU, [1.0, 0.0, 0.0, 0.0], P0, g).unwrap();
     let mut resets = 0;
     for _ in 0..30_000 {
-        let rep = est.update(&[0.0; 4], 0.5).unwrap();
-        resets += rep.covariance_reset as u32;
+        est.update(&[0.0; 4], 0.5).unwrap();
+        resets += est.last_report().unwrap().covariance_reset as u32;
     }
     assert_eq!(resets, 2);
     assert!(est.covariance_trace().is_finite());
