@@ -6,7 +6,7 @@
 
 use crate::io::Messages;
 use crate::CliError;
-use armctl_sim::scenario::sweep;
+use armctl_scenario::sweep;
 use std::path::PathBuf;
 
 /// Arguments of `armctl sweep`.
