@@ -19,7 +19,7 @@ use crate::CliError;
 #[derive(Debug, clap::Args)]
 pub struct ModelArgs {
     /// Robot model: a built-in name (puma560, stanford, li_han_3dof,
-    /// planar_2r) or a URDF file; `-` reads the URDF from standard input.
+    /// planar_2r, ur5, panda) or a URDF file; `-` reads the URDF from standard input.
     #[arg(short, long, value_name = "MODEL")]
     pub model: String,
     /// The frame (URDF link) whose pose and Jacobian are reported [default: the model's tip].

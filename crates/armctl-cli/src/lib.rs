@@ -25,7 +25,7 @@ use clap::{CommandFactory, Parser, Subcommand};
 /// Model, identify and control robot manipulators.
 ///
 /// MODEL arguments are a built-in robot name (puma560, stanford,
-/// li_han_3dof, planar_2r) or a URDF file. Exit status: 0 success, 2 usage
+/// li_han_3dof, planar_2r, ur5, panda) or a URDF file. Exit status: 0 success, 2 usage
 /// error, 3 invalid input, 4 simulation failure, 5 I/O error.
 #[derive(Debug, Parser)]
 #[command(name = "armctl", version, propagate_version = true, max_term_width = 100)]
@@ -142,6 +142,21 @@ mod tests {
         assert!(!one_edit_or_swap("run", "run"));
         assert!(!one_edit_or_swap("nur", "run"));
         assert!(!one_edit_or_swap("sweep", "run"));
+    }
+
+    #[test]
+    fn help_lists_every_built_in_robot() {
+        let mut cmd = Cli::command();
+        let about = cmd.render_long_help().to_string();
+        let model_help = cmd
+            .find_subcommand_mut("inspect")
+            .unwrap()
+            .render_long_help()
+            .to_string();
+        for name in armctl_dynamics::robots::BUILT_IN {
+            assert!(about.contains(name), "{name} in armctl --help");
+            assert!(model_help.contains(name), "{name} in armctl inspect --help");
+        }
     }
 
     #[test]

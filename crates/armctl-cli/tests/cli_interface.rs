@@ -337,3 +337,27 @@ fn unreadable_scenario_is_an_io_error() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("<FILE>"), "{}", stderr(&o));
 }
+
+/// An installed binary has no source tree beside it: every built-in robot,
+/// in `inspect` and in a scenario, must come from the binary itself.
+#[test]
+fn built_in_robots_work_from_a_copied_binary() {
+    let d = tmp("installed");
+    let bin = d.join("armctl");
+    std::fs::copy(env!("CARGO_BIN_EXE_armctl"), &bin).unwrap();
+    let run = |args: &[&str]| Command::new(&bin).args(args).current_dir(&d).output().unwrap();
+    for robot in ["ur5", "panda", "puma560", "stanford", "li_han_3dof", "planar_2r"] {
+        let o = run(&["inspect", "--model", robot]);
+        assert_eq!(o.status.code(), Some(0), "{robot}: {}", stderr(&o));
+        assert!(stdout(&o).starts_with("model: "), "{robot}");
+    }
+    let o = run(&["inspect", "--model", "ur5"]);
+    assert!(stdout(&o).contains("shoulder_pan_joint"));
+    // a scenario naming `ur5`, run from the temporary directory
+    let text = std::fs::read_to_string(repo("examples/ur5_computed_torque.toml")).unwrap();
+    assert!(text.contains("\"ur5\""), "the example uses the built-in ur5");
+    std::fs::write(d.join("ur5.toml"), text).unwrap();
+    let o = run(&["-q", "run", "ur5.toml", "--out", "out", "--no-plots"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(d.join("out/log.csv").is_file());
+}

@@ -127,37 +127,23 @@ fn traj_err(what: &str) -> impl Fn(traj::TrajectoryError) -> SimError + '_ {
 /// The robot named in `[robot]` (URDF paths relative to the scenario file).
 pub fn robot_model(loaded: &Loaded) -> Result<Model, SimError> {
     let spec = &loaded.scenario.robot;
-    let named = match spec.model.as_str() {
-        "ur5" | "panda" => None,
-        other => Some(other),
-    };
-    let model = match named {
-        Some(name) if robots::BUILT_IN.contains(&name) => robots::by_name_or_path(name),
-        _ => {
-            let rel = match spec.model.as_str() {
-                "ur5" => "crates/armctl-dynamics/urdf/ur5.urdf".to_string(),
-                "panda" => "crates/armctl-dynamics/urdf/panda.urdf".to_string(),
-                p => p.to_string(),
-            };
-            let mut path = loaded.base_dir.join(&rel);
-            if !path.is_file() && (spec.model == "ur5" || spec.model == "panda") {
-                // built-in URDFs ship with armctl-dynamics
-                path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-                    .join("../..")
-                    .join(&rel);
-            }
-            if !path.is_file() && !rel.ends_with(".urdf") && !rel.contains('/') {
-                return Err(invalid(
-                    "robot.model",
-                    format!(
-                        "unknown robot `{}` (built-ins: {}, ur5, panda; or a URDF path)",
-                        spec.model,
-                        robots::BUILT_IN.join(", ")
-                    ),
-                ));
-            }
-            Model::from_urdf_file(&path)
+    // Built-ins (ur5 and panda included) are embedded in armctl-dynamics:
+    // an installed binary needs no source tree.
+    let model = if robots::BUILT_IN.contains(&spec.model.as_str()) {
+        robots::by_name(&spec.model)
+    } else {
+        let path = loaded.base_dir.join(&spec.model);
+        if !path.is_file() && !spec.model.ends_with(".urdf") && !spec.model.contains('/') {
+            return Err(invalid(
+                "robot.model",
+                format!(
+                    "unknown robot `{}` (built-ins: {}; or a URDF path)",
+                    spec.model,
+                    robots::BUILT_IN.join(", ")
+                ),
+            ));
         }
+        Model::from_urdf_file(&path)
     }
     .map_err(|e| invalid("robot.model", e.to_string()))?;
     match &spec.tip {
