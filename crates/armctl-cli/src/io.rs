@@ -88,6 +88,15 @@ impl Output {
     }
 }
 
+impl Write for Output {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.sink.write(buf)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.sink.flush()
+    }
+}
+
 impl Drop for Output {
     fn drop(&mut self) {
         if let Some((tmp, _)) = self.file.take() {
@@ -96,15 +105,20 @@ impl Drop for Output {
     }
 }
 
-/// `dir/.name.partial`: the temporary name of `path` while it is written.
-/// Hidden and with a suffix no armctl output has, so it is never mistaken
-/// for a finished file.
+/// `dir/.STEM.partial.EXT`: the temporary name of `dir/STEM.EXT` while it is
+/// written. Hidden, and marked `partial`, so it is never mistaken for a
+/// finished file; the extension is kept because some writers (the PNG and
+/// SVG figures) choose the format by it.
 pub fn temporary_name(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
+    let stem = path
+        .file_stem()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "output".to_string());
-    path.with_file_name(format!(".{name}.partial"))
+    let name = match path.extension() {
+        Some(ext) => format!(".{stem}.partial.{}", ext.to_string_lossy()),
+        None => format!(".{stem}.partial"),
+    };
+    path.with_file_name(name)
 }
 
 /// Prints text to standard output; a closed pipe ends the program quietly

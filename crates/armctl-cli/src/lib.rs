@@ -14,6 +14,7 @@ mod dynamics_cmd;
 pub mod error;
 mod inspect;
 mod io;
+mod outdir;
 mod run;
 pub mod states;
 mod sweep;

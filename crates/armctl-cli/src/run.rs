@@ -6,6 +6,7 @@
 //! then fails (exit 4, `docs/cli.md`).
 
 use crate::io::Messages;
+use crate::outdir::OutDir;
 use crate::CliError;
 use armctl_plot::{Figure, Panel, Series};
 use armctl_scenario::{self as scenario, sweep::parse_override};
@@ -82,6 +83,42 @@ pub struct RunArgs {
     /// Write only log.csv and summary.json, no figures.
     #[arg(long)]
     no_plots: bool,
+    /// Use an existing output directory: remove the files an earlier armctl
+    /// run wrote there (listed in DIR/.armctl-outputs) and nothing else.
+    #[arg(long)]
+    force: bool,
+    /// Refuse a run whose log would need more memory than this (MiB).
+    #[arg(long, value_name = "MIB", default_value_t = DEFAULT_MAX_LOG_MIB)]
+    max_log_mib: u64,
+}
+
+/// Default of `--max-log-mib`: 1 GiB of log in memory.
+pub const DEFAULT_MAX_LOG_MIB: u64 = 1024;
+
+/// Refuses, before the run, a log larger than `max_mib`: the log holds every
+/// sample in memory (8 bytes per column), so a 10⁶-second scenario would
+/// otherwise abort on a failed allocation. States the size and the CSV's.
+pub(crate) fn check_log_size(built: &scenario::Built, max_mib: u64) -> Result<(), CliError> {
+    let rows = built.runner.samples() as u128;
+    // Joint, tip, command and energy columns; the controller's estimated
+    // parameters come on top (hence "at least").
+    let columns = Layout {
+        n: built.true_model.nv(),
+        p: 0,
+    }
+    .width() as u128;
+    let bytes = rows * columns * 8;
+    if bytes > u128::from(max_mib) << 20 {
+        return Err(CliError::input(format!(
+            "{}: the log would hold {rows} samples × at least {columns} columns = at least {:.1} GiB in \
+             memory (limit {max_mib} MiB) and about {:.1} GiB of CSV; shorten `sim.duration_s`, raise \
+             `controller.period_s`, or raise the limit with --max-log-mib",
+            built.name,
+            bytes as f64 / f64::from(1u32 << 30),
+            (rows * columns * 22) as f64 / f64::from(1u32 << 30)
+        )));
+    }
+    Ok(())
 }
 
 /// Checks that `path` can be opened for reading: an unreadable scenario is an
@@ -95,6 +132,7 @@ pub(crate) fn check_readable(path: &Path) -> Result<(), CliError> {
 /// Runs the subcommand.
 pub fn main(p: RunArgs, msg: Messages) -> Result<(), CliError> {
     check_readable(&p.scenario)?;
+    let out = OutDir::prepare(&p.out, p.force)?;
     let overrides = p
         .sets
         .iter()
@@ -106,11 +144,11 @@ pub fn main(p: RunArgs, msg: Messages) -> Result<(), CliError> {
     for w in &built.warnings {
         msg.warning(w);
     }
+    check_log_size(&built, p.max_log_mib)?;
     let long = built.runner.samples() >= 500;
     let mut bar = ProgressBar::new(&built.name, long && msg.progress());
     let outcome = scenario::run_built(&mut built, &mut bar);
-    std::fs::create_dir_all(&p.out).map_err(|e| CliError::io(p.out.display(), e))?;
-    write_outputs(&p.out, &outcome.log, &outcome.summary, !p.no_plots)?;
+    write_outputs(&out, &outcome.log, &outcome.summary, !p.no_plots)?;
     let s = &outcome.summary;
     msg.result(format_args!(
         "{}: {} ({} samples, {:.3} s): RMS hand error {:.3e} m, max {:.3e} m; saturated {:.1}% of samples; wrote {}",
@@ -133,29 +171,27 @@ pub fn main(p: RunArgs, msg: Messages) -> Result<(), CliError> {
     }
 }
 
-fn io_err(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
-    move |e| CliError::io(path.display(), e)
-}
-
-/// Writes `log.csv`, `summary.json` and (optionally) the figures into `dir`.
+/// Writes `log.csv`, `summary.json` and (optionally) the figures into `dir`,
+/// each under a temporary name first.
 pub fn write_outputs(
-    dir: &Path,
+    dir: &OutDir,
     log: &Log,
     summary: &scenario::Summary,
     plots: bool,
 ) -> Result<(), CliError> {
-    let csv = dir.join("log.csv");
-    let f = std::fs::File::create(&csv).map_err(io_err(&csv))?;
-    log.write_csv(std::io::BufWriter::new(f)).map_err(io_err(&csv))?;
-    let js = dir.join("summary.json");
-    let text = serde_json::to_string_pretty(summary).map_err(|e| CliError::io(js.display(), e))?;
-    std::fs::write(&js, text + "\n").map_err(io_err(&js))?;
+    let mut csv = dir.create("log.csv")?;
+    log.write_csv(&mut csv)
+        .map_err(|e| CliError::io(dir.path().join("log.csv").display(), e))?;
+    dir.commit("log.csv", csv)?;
+    let text = serde_json::to_string_pretty(summary).map_err(|e| CliError::io("summary.json", e))?;
+    let mut js = dir.create("summary.json")?;
+    js.write_str(&text)?;
+    js.write_str("\n")?;
+    dir.commit("summary.json", js)?;
     if plots && log.len() >= 2 {
         for (name, fig) in figures(log) {
-            fig.save_png(dir.join(format!("{name}.png")))
-                .map_err(|e| CliError::io(dir.display(), e))?;
-            fig.save_svg(dir.join(format!("{name}.svg")))
-                .map_err(|e| CliError::io(dir.display(), e))?;
+            dir.write_with(&format!("{name}.png"), |tmp| fig.save_png(tmp))?;
+            dir.write_with(&format!("{name}.svg"), |tmp| fig.save_svg(tmp))?;
         }
     }
     Ok(())

@@ -5,6 +5,7 @@
 //! invalid, 4 if a run failed while running (`docs/cli.md`).
 
 use crate::io::Messages;
+use crate::outdir::OutDir;
 use crate::CliError;
 use armctl_scenario::sweep;
 use std::path::PathBuf;
@@ -21,14 +22,19 @@ pub struct SweepArgs {
     /// Directory for summary.csv and summary.json.
     #[arg(short, long, value_name = "DIR")]
     out: PathBuf,
+    /// Use an existing output directory: remove the files an earlier armctl
+    /// run wrote there (listed in DIR/.armctl-outputs) and nothing else.
+    #[arg(long)]
+    force: bool,
 }
 
 /// Runs the subcommand.
 pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
-    let SweepArgs { files, out } = args;
+    let SweepArgs { files, out, force } = args;
     for f in &files {
         crate::run::check_readable(f)?;
     }
+    let out = OutDir::prepare(&out, force)?;
     let jobs = sweep::jobs_from_files(&files).map_err(CliError::input)?;
     if jobs.is_empty() {
         return Err(CliError::input("the sweep has no runs"));
@@ -39,9 +45,9 @@ pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
             b.draw(done, total);
         }
     });
-    std::fs::create_dir_all(&out).map_err(|e| CliError::io(out.display(), e))?;
-    let table = out.join("summary.csv");
-    std::fs::write(&table, sweep::table_csv(&rows)).map_err(|e| CliError::io(table.display(), e))?;
+    let mut table = out.create("summary.csv")?;
+    table.write_str(&sweep::table_csv(&rows))?;
+    out.commit("summary.csv", table)?;
     let summaries: Vec<serde_json::Value> = rows
         .iter()
         .map(|r| match &r.result {
@@ -49,9 +55,11 @@ pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
             Err(e) => serde_json::json!({"name": r.job.label, "status": "invalid", "error": e}),
         })
         .collect();
-    let js = out.join("summary.json");
-    let text = serde_json::to_string_pretty(&summaries).map_err(|e| CliError::io(js.display(), e))?;
-    std::fs::write(&js, text + "\n").map_err(|e| CliError::io(js.display(), e))?;
+    let text = serde_json::to_string_pretty(&summaries).map_err(|e| CliError::io("summary.json", e))?;
+    let mut js = out.create("summary.json")?;
+    js.write_str(&text)?;
+    js.write_str("\n")?;
+    out.commit("summary.json", js)?;
     let invalid = rows.iter().filter(|r| r.result.is_err()).count();
     let failed: Vec<&str> = rows
         .iter()
@@ -62,7 +70,7 @@ pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
         "{} runs, {} failed; wrote {}",
         rows.len(),
         failed.len(),
-        table.display()
+        out.path().join("summary.csv").display()
     ))?;
     if failed.is_empty() {
         return Ok(());

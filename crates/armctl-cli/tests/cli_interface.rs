@@ -361,3 +361,126 @@ fn built_in_robots_work_from_a_copied_binary() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(d.join("out/log.csv").is_file());
 }
+
+#[test]
+fn out_is_validated_before_any_work() {
+    let scenario = repo("examples/puma560_pd_gravity.toml");
+    let s = scenario.to_str().unwrap();
+    let d = tmp("outcheck");
+    let file = d.join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    for (out, code, needle) in [
+        ("", 2, "a value is required for '--out <DIR>'"),
+        ("/", 2, "filesystem root"),
+        ("-", 2, "not a directory"),
+        (file.to_str().unwrap(), 5, "not a directory"),
+        ("/proc/armctl-x", 5, "/proc/armctl-x"),
+    ] {
+        let start = std::time::Instant::now();
+        let o = armctl(&["run", s, "--out", out, "--no-plots"]);
+        assert_eq!(o.status.code(), Some(code), "--out {out:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "--out {out:?}: {}", stderr(&o));
+        // refused before the scenario is even built (that takes seconds)
+        assert!(
+            start.elapsed().as_secs_f64() < 5.0,
+            "--out {out:?} took {:?}",
+            start.elapsed()
+        );
+        let o = armctl(&["sweep", s, "--out", out]);
+        assert_eq!(o.status.code(), Some(code), "sweep --out {out:?}: {}", stderr(&o));
+    }
+    assert_eq!(
+        std::fs::read_to_string(&file).unwrap(),
+        "x",
+        "the file is untouched"
+    );
+}
+
+#[test]
+fn reusing_an_output_directory_needs_force_which_clears_only_armctl_files() {
+    let scenario = repo("examples/ur5_computed_torque.toml");
+    let s = scenario.to_str().unwrap();
+    let d = tmp("force");
+    let out = d.join("out");
+    let o = armctl(&["-q", "run", s, "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(out.join("joints.png").is_file() && out.join("log.csv").is_file());
+    let names = |dir: &Path| -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+    assert!(
+        names(&out).iter().all(|n| !n.contains("partial")),
+        "no temporary files left: {:?}",
+        names(&out)
+    );
+    std::fs::write(out.join("my-notes.txt"), "keep me").unwrap();
+    // again without --force: refused, nothing changed
+    let before = names(&out);
+    let o = armctl(&["-q", "run", s, "--out", out.to_str().unwrap(), "--no-plots"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
+    assert_eq!(names(&out), before);
+    // with --force and without figures: the old figures go, the notes stay
+    let o = armctl(&[
+        "-q",
+        "run",
+        s,
+        "--out",
+        out.to_str().unwrap(),
+        "--no-plots",
+        "--force",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!out.join("joints.png").exists(), "previous run's figures removed");
+    assert!(out.join("log.csv").is_file() && out.join("summary.json").is_file());
+    assert_eq!(
+        std::fs::read_to_string(out.join("my-notes.txt")).unwrap(),
+        "keep me"
+    );
+    // an existing empty directory is fine
+    let empty = d.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let o = armctl(&["-q", "run", s, "--out", empty.to_str().unwrap(), "--no-plots"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+#[test]
+fn a_million_second_scenario_is_refused_up_front_not_aborted() {
+    let scenario = repo("examples/ur5_computed_torque.toml");
+    let d = tmp("huge");
+    let o = armctl(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        d.join("out").to_str().unwrap(),
+        "--set",
+        "sim.duration_s=1e6",
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(3), "{err}");
+    assert!(
+        !err.contains("memory allocation") && !err.contains("panicked"),
+        "{err}"
+    );
+    assert!(
+        err.contains("GiB") && err.contains("--max-log-mib") && err.contains("sim.duration_s"),
+        "{err}"
+    );
+    assert!(!d.join("out/log.csv").exists());
+    // the limit is a choice: a short run passes under a small limit, fails under a tiny one
+    let o = armctl(&[
+        "-q",
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        d.join("small").to_str().unwrap(),
+        "--no-plots",
+        "--max-log-mib=0",
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+}

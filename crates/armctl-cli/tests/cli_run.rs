@@ -158,7 +158,10 @@ fn sweep_runs_a_grid_into_one_table() {
         "bad.toml",
         "base = \"pd.toml\"\n[[cases]]\nname = \"neg\"\nset = { \"controller.period_s\" = -1.0 }\n",
     );
+    // (the same output directory again: --force replaces the earlier outputs)
     let r = armctl_on("sweep", &bad, &out, &[]);
+    assert_eq!(r.status.code(), Some(2), "existing output directory refused");
+    let r = armctl_on("sweep", &bad, &out, &["--force"]);
     assert_eq!(r.status.code(), Some(3), "invalid input");
     assert!(std::fs::read_to_string(out.join("summary.csv"))
         .unwrap()
