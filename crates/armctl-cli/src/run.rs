@@ -216,8 +216,8 @@ pub fn figures(log: &Log) -> Vec<(String, Figure)> {
     let mut joints = Figure::new(format!("{title}joint tracking"), "time (s)");
     for i in 0..l.n {
         joints = joints.panel(
-            Panel::new(format!("q{} ({})", i + 1, unit(log, i)))
-                .title(format!("joint {} `{}`", i + 1, log.joint_names[i]))
+            Panel::new(format!("q{i} ({})", unit(log, i)))
+                .title(format!("joint {i} `{}`", log.joint_names[i]))
                 .series(Series::new("actual", t.clone(), col(l.q() + i)))
                 .series(Series::new("reference", t.clone(), col(l.qref() + i)).dashed()),
         );
@@ -227,13 +227,11 @@ pub fn figures(log: &Log) -> Vec<(String, Figure)> {
     let mut errors = Figure::new(format!("{title}tracking errors"), "time (s)");
     for i in 0..l.n {
         let e: Vec<f64> = log.rows().map(|r| r[l.q() + i] - r[l.qref() + i]).collect();
-        errors = errors.panel(
-            Panel::new(format!("e{} ({})", i + 1, unit(log, i))).series(Series::new(
-                format!("q{} − ref", i + 1),
-                t.clone(),
-                e,
-            )),
-        );
+        errors = errors.panel(Panel::new(format!("e{i} ({})", unit(log, i))).series(Series::new(
+            format!("q{i} − ref"),
+            t.clone(),
+            e,
+        )));
     }
     let hand: Vec<f64> = log
         .rows()
@@ -266,7 +264,7 @@ pub fn figures(log: &Log) -> Vec<(String, Figure)> {
     let mut cmd = Figure::new(format!("{title}commands"), "time (s)");
     for i in 0..l.n {
         cmd = cmd.panel(
-            Panel::new(format!("u{}", i + 1))
+            Panel::new(format!("u{i}"))
                 .series(Series::new("computed", t.clone(), col(l.u() + i)).dashed())
                 .series(Series::new("applied", t.clone(), col(l.ua() + i))),
         );
@@ -284,7 +282,14 @@ pub fn figures(log: &Log) -> Vec<(String, Figure)> {
                 None => groups.push((g, vec![k])),
             }
         }
-        let mut fig = Figure::new(format!("{title}estimated parameters"), "time (s)");
+        // Li–Han's `dX[k]` is the controller's integrated error state ΔX of
+        // (14), not an estimate: title the figure by what it shows.
+        let (file, what) = if names.iter().all(|n| n.starts_with("dX[")) {
+            ("controller_state", "controller state ΔX (Li–Han (14))")
+        } else {
+            ("parameters", "estimated parameters")
+        };
+        let mut fig = Figure::new(format!("{title}{what}"), "time (s)");
         for (g, ks) in &groups {
             let mut panel = Panel::new(g.clone());
             for &k in ks {
@@ -292,7 +297,7 @@ pub fn figures(log: &Log) -> Vec<(String, Figure)> {
             }
             fig = fig.panel(panel);
         }
-        out.push(("parameters".to_string(), fig.size(900, 200 * groups.len() as u32)));
+        out.push((file.to_string(), fig.size(900, 200 * groups.len() as u32)));
     }
     let _ = Layout::T;
     out

@@ -484,3 +484,44 @@ fn a_million_second_scenario_is_refused_up_front_not_aborted() {
     ]);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
 }
+
+/// Joints are numbered from 0 in the figures as in the CSV columns and the
+/// warnings; Li–Han's ΔX is drawn as the controller state it is, not as
+/// "estimated parameters".
+#[test]
+fn figures_number_joints_from_zero_and_name_li_han_state() {
+    let scenario = repo("examples/li_han_3dof_curve.toml");
+    let d = tmp("figures");
+    let out = d.join("out");
+    let o = armctl(&[
+        "-q",
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "sim.duration_s=0.3",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("log.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.contains("q_0,q_1,q_2,") && !header.contains("q_3"),
+        "{header}"
+    );
+    let joints = std::fs::read_to_string(out.join("joints.svg")).unwrap();
+    for i in 0..3 {
+        assert!(
+            joints.contains(&format!("joint {i} `")),
+            "joint {i} in the figure"
+        );
+    }
+    assert!(!joints.contains("joint 3 `"), "no joint 3 on a 3-joint arm");
+    let state = std::fs::read_to_string(out.join("controller_state.svg")).unwrap();
+    assert!(
+        state.contains("controller state ΔX"),
+        "titled as a controller state"
+    );
+    assert!(!state.contains("estimated parameters"));
+    assert!(!out.join("parameters.svg").exists());
+}

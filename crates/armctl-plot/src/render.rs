@@ -29,7 +29,7 @@ pub(crate) fn svg_string(fig: &Figure) -> Result<String, PlotError> {
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, fig.pixel_size()).into_drawing_area();
-        draw(fig, &root)?;
+        draw(fig, &root, false)?;
         root.present().map_err(render_error)?;
     }
     Ok(out)
@@ -38,7 +38,7 @@ pub(crate) fn svg_string(fig: &Figure) -> Result<String, PlotError> {
 pub(crate) fn png_file(fig: &Figure, path: &Path) -> Result<(), PlotError> {
     ensure_font()?;
     let root = BitMapBackend::new(path, fig.pixel_size()).into_drawing_area();
-    draw(fig, &root)?;
+    draw(fig, &root, true)?;
     // Encoding and writing happen here; failures are the file's.
     root.present().map_err(|e| PlotError::Io {
         path: path.to_path_buf(),
@@ -160,7 +160,7 @@ fn linear_tick(v: f64, span: f64) -> String {
 /// Configures the mesh and draws every series and the legend of one panel.
 /// A macro because the linear and log charts have different coordinate types.
 macro_rules! draw_panel {
-    ($chart:ident, $fig:expr, $panel:expr, $last:expr, $x_span:expr, $y_fmt:expr) => {{
+    ($chart:ident, $fig:expr, $panel:expr, $last:expr, $x_span:expr, $y_fmt:expr, $separate_segments:expr) => {{
         let x_desc = if $last { $fig.x_label.as_str() } else { "" };
         $chart
             .configure_mesh()
@@ -182,11 +182,17 @@ macro_rules! draw_panel {
             let style = RGBColor(c.0, c.1, c.2).stroke_width(2);
             let keep = keep_indices(&s.y, $fig.max_points_per_series);
             let points = keep.iter().map(|&i| (s.x[i], s.y[i]));
-            let anno = match s.style {
-                LineStyle::Solid => $chart.draw_series(LineSeries::new(points, style)),
-                LineStyle::Dashed => $chart.draw_series(DashedLineSeries::new(points, 9, 6, style)),
-            }
-            .map_err(render_error)?;
+            let anno =
+                match (s.style, $separate_segments) {
+                    (LineStyle::Solid, false) => $chart.draw_series(LineSeries::new(points, style)),
+                    // One two-point path per segment: no mitred joins, so no spikes
+                    // out of the panel at sharp reversals (see `draw`).
+                    (LineStyle::Solid, true) => $chart.draw_series(keep.windows(2).map(|w| {
+                        PathElement::new(vec![(s.x[w[0]], s.y[w[0]]), (s.x[w[1]], s.y[w[1]])], style)
+                    })),
+                    (LineStyle::Dashed, _) => $chart.draw_series(DashedLineSeries::new(points, 9, 6, style)),
+                }
+                .map_err(render_error)?;
             if !s.name.is_empty() {
                 any_named = true;
                 let gap_end = if s.style == LineStyle::Dashed { 13 } else { 8 };
@@ -210,7 +216,16 @@ macro_rules! draw_panel {
     }};
 }
 
-fn draw<DB: DrawingBackend>(fig: &Figure, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+/// Draws `fig` on `root`. `separate_segments`: draw solid lines segment by
+/// segment. The bitmap backend strokes a wide polyline as polygons with
+/// unlimited mitre joins, so a rapidly reversing series (a saturating
+/// command) grows spikes far outside its panel (plotters issue 549); SVG
+/// viewers limit mitres themselves, so the SVG keeps one polyline per series.
+fn draw<DB: DrawingBackend>(
+    fig: &Figure,
+    root: &DrawingArea<DB, Shift>,
+    separate_segments: bool,
+) -> Result<(), PlotError> {
     root.fill(&WHITE).map_err(render_error)?;
     let body = root
         .margin(8, 0, 0, 0)
@@ -237,13 +252,26 @@ fn draw<DB: DrawingBackend>(fig: &Figure, root: &DrawingArea<DB, Shift>) -> Resu
             let mut chart = builder
                 .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
                 .map_err(render_error)?;
-            draw_panel!(chart, fig, panel, last, x1 - x0, &|v: &f64| log_tick(*v));
+            draw_panel!(
+                chart,
+                fig,
+                panel,
+                last,
+                x1 - x0,
+                &|v: &f64| log_tick(*v),
+                separate_segments
+            );
         } else {
             let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(render_error)?;
-            draw_panel!(chart, fig, panel, last, x1 - x0, &|v: &f64| linear_tick(
-                *v,
-                y1 - y0
-            ));
+            draw_panel!(
+                chart,
+                fig,
+                panel,
+                last,
+                x1 - x0,
+                &|v: &f64| linear_tick(*v, y1 - y0),
+                separate_segments
+            );
         }
     }
     Ok(())
