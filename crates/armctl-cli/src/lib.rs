@@ -18,6 +18,8 @@ mod outdir;
 mod run;
 pub mod states;
 mod sweep;
+mod sweep_merge;
+mod table;
 
 pub use error::CliError;
 
@@ -49,6 +51,8 @@ enum Command {
     Run(run::RunArgs),
     /// Run many scenarios, or a sweep file's grid, and tabulate the results.
     Sweep(sweep::SweepArgs),
+    /// Join the summary tables of a sharded sweep (`sweep --shard I/N`).
+    SweepMerge(sweep_merge::SweepMergeArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
     Completions(completions::CompletionsArgs),
 }
@@ -60,6 +64,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
         Command::Dynamics(a) => dynamics_cmd::main(a),
         Command::Run(a) => run::main(a, msg),
         Command::Sweep(a) => sweep::main(a, msg),
+        Command::SweepMerge(a) => sweep_merge::main(a),
         Command::Completions(a) => completions::main(a, &mut Cli::command()),
     }
 }

@@ -27,6 +27,17 @@ impl OutDir {
     /// With `force`, the files listed in an existing manifest are removed
     /// first; without it, a directory that holds anything is refused.
     pub fn prepare(path: &Path, force: bool) -> Result<OutDir, CliError> {
+        Self::open(path, if force { Reuse::Force } else { Reuse::Refuse })
+    }
+
+    /// Validates `path` like [`OutDir::prepare`] but keeps what is in it
+    /// (`sweep --resume` continues the table an earlier run left).
+    pub fn resume(path: &Path) -> Result<OutDir, CliError> {
+        Self::open(path, Reuse::Keep)
+    }
+
+    fn open(path: &Path, reuse: Reuse) -> Result<OutDir, CliError> {
+        let force = reuse == Reuse::Force;
         if path.as_os_str().is_empty() {
             return Err(CliError::usage(
                 "--out: empty path (give a directory, e.g. --out out/run1)",
@@ -51,7 +62,7 @@ impl OutDir {
                 clear_own_files(path)?;
             }
             let others = entries(path)?;
-            if !others.is_empty() && !force {
+            if !others.is_empty() && reuse == Reuse::Refuse {
                 return Err(CliError::usage(format!(
                     "--out {}: the directory exists and is not empty ({} entries); choose a new \
                      directory, or pass --force to replace armctl's earlier outputs there",
@@ -126,6 +137,14 @@ impl OutDir {
             .map_err(|e| CliError::io(manifest.display(), e))?;
         writeln!(f, "{name}").map_err(|e| CliError::io(manifest.display(), e))
     }
+}
+
+/// What to do with an existing, non-empty output directory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Reuse {
+    Refuse,
+    Force,
+    Keep,
 }
 
 /// `/`, or a path that resolves to it (`/..`, `//`).

@@ -1,20 +1,35 @@
 //! `armctl sweep FILE... --out DIR`: runs scenarios, or sweep files (a base
 //! scenario with a grid or list of overrides, `docs/scenarios.md`), in
-//! parallel and writes one table, `DIR/summary.csv`, plus every run's
-//! summary in `DIR/summary.json`. Exit status 3 if a run's scenario is
-//! invalid, 4 if a run failed while running (`docs/cli.md`).
+//! parallel. Each run's row is appended to `DIR/summary.csv` as soon as it
+//! finishes (tidy: `crate::table`), so an interrupted sweep loses nothing and
+//! `--resume` runs only what is missing; at the end the table is rewritten
+//! sorted by grid index. `--shard I/N` runs a deterministic slice of the grid
+//! (`armctl sweep-merge` joins the shards' tables); `--seed S` gives run `k`
+//! the seed `table::run_seed(S, k)`, the same in any shard. Failed runs are
+//! reported on stderr with their reason as they finish. Exit status 3 if a
+//! run's scenario is invalid, 4 if a run failed while running (`docs/cli.md`).
+
+use std::io::Write as _;
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+use armctl_scenario::sweep::{self, parse_override, Job};
+use armctl_scenario::{self as scenario, Summary};
+use rayon::prelude::*;
 
 use crate::io::Messages;
 use crate::outdir::OutDir;
+use crate::table::{self, Columns};
 use crate::CliError;
-use armctl_scenario::sweep;
-use std::path::PathBuf;
+
+const TABLE: &str = "summary.csv";
 
 /// Arguments of `armctl sweep`.
 #[derive(Debug, clap::Args)]
 #[command(after_help = "Examples:\n  \
-    armctl sweep examples/sweep_period.toml --out out/period\n  \
-    armctl sweep a.toml b.toml c.toml --out out/abc")]
+    armctl sweep examples/koivo_guo_payload_sweep.toml --out out/payload --jobs 2\n  \
+    armctl sweep a.toml b.toml --out out/ab --set controller.period_s=0.01\n  \
+    armctl sweep grid.toml --out out/shard3 --shard 3/8 --seed 42   # then: armctl sweep-merge out/shard* --out out/all")]
 pub struct SweepArgs {
     /// Scenario or sweep files (TOML, docs/scenarios.md).
     #[arg(value_name = "FILE", required = true)]
@@ -24,35 +39,134 @@ pub struct SweepArgs {
     out: PathBuf,
     /// Use an existing output directory: remove the files an earlier armctl
     /// run wrote there (listed in DIR/.armctl-outputs) and nothing else.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "resume")]
     force: bool,
+    /// Continue an interrupted sweep in DIR: runs already in DIR/summary.csv are skipped.
+    #[arg(long)]
+    resume: bool,
+    /// Override a key in every run, as for `armctl run` (repeatable; wins over the sweep file).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+    /// Runs at a time [default: one per CPU core].
+    #[arg(short, long, value_name = "N")]
+    jobs: Option<std::num::NonZeroUsize>,
+    /// Run only shard I of N (1-based; runs are dealt round-robin by grid index).
+    #[arg(long, value_name = "I/N", value_parser = table::parse_shard)]
+    shard: Option<(usize, usize)>,
+    /// Seed of the sweep: run k gets its own seed derived from S and k.
+    #[arg(long, value_name = "S")]
+    seed: Option<u64>,
 }
 
 /// Runs the subcommand.
 pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
-    let SweepArgs { files, out, force } = args;
-    for f in &files {
+    for f in &args.files {
         crate::run::check_readable(f)?;
     }
-    let out = OutDir::prepare(&out, force)?;
-    let jobs = sweep::jobs_from_files(&files).map_err(CliError::input)?;
+    let out = if args.resume {
+        OutDir::resume(&args.out)?
+    } else {
+        OutDir::prepare(&args.out, args.force)?
+    };
+    let sets = args
+        .sets
+        .iter()
+        .map(|s| parse_override(s))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| CliError::usage(format!("--set: {e}")))?;
+    let mut jobs = sweep::jobs_from_files(&args.files).map_err(CliError::input)?;
     if jobs.is_empty() {
         return Err(CliError::input("the sweep has no runs"));
     }
-    let bar = std::sync::Mutex::new(crate::run::ProgressBar::new("sweep", msg.progress()));
-    let rows = sweep::run_jobs(&jobs, &|done, total| {
-        if let Ok(mut b) = bar.lock() {
-            b.draw(done, total);
+    for (k, job) in jobs.iter_mut().enumerate() {
+        job.overrides.extend(sets.iter().cloned());
+        if let Some(s) = args.seed {
+            let seed = table::run_seed(s, k);
+            job.overrides
+                .push(("seed".to_string(), toml::Value::Integer(seed as i64)));
         }
-    });
-    let mut table = out.create("summary.csv")?;
-    table.write_str(&sweep::table_csv(&rows))?;
-    out.commit("summary.csv", table)?;
-    let summaries: Vec<serde_json::Value> = rows
+    }
+    let joints: Vec<usize> = jobs.iter().map(joint_count).collect();
+    let columns = Columns::of(&jobs, &joints);
+    let header = columns.header();
+
+    let table_path = out.path().join(TABLE);
+    let done = if args.resume && table_path.is_file() {
+        finished_runs(&table_path, &header)?
+    } else {
+        let mut t = out.create(TABLE)?;
+        t.write_str(&header)?;
+        out.commit(TABLE, t)?;
+        Vec::new()
+    };
+    let todo: Vec<usize> = (0..jobs.len())
+        .filter(|&k| args.shard.is_none_or(|s| table::in_shard(k, s)))
+        .filter(|k| !done.contains(k))
+        .collect();
+
+    let file = std::fs::OpenOptions::new()
+        .append(true)
+        .open(&table_path)
+        .map_err(|e| CliError::io(table_path.display(), e))?;
+    let sink = Mutex::new((
+        file,
+        0usize,
+        crate::run::ProgressBar::new("sweep", msg.progress()),
+    ));
+    let total = todo.len();
+    let run_one = |k: usize| -> (usize, Result<Summary, String>) {
+        let job = &jobs[k];
+        let result = run_job(job);
+        let row = columns.row(k, job, &result);
+        if let Ok(mut g) = sink.lock() {
+            let (f, n, bar) = &mut *g;
+            // A row that cannot be appended is reported; the sweep goes on.
+            if let Err(e) = f.write_all(row.as_bytes()).and_then(|()| f.flush()) {
+                msg.warning(format!("{}: cannot append run {k}: {e}", table_path.display()));
+            }
+            *n += 1;
+            bar.draw(*n, total);
+        }
+        match &result {
+            Err(e) => msg.warning(format!("run {k} `{}` is invalid: {e}", job.label)),
+            Ok(s) => {
+                if let Some(e) = &s.error {
+                    msg.warning(format!("run {k} `{}` {}: {e}", job.label, s.status));
+                }
+            }
+        }
+        (k, result)
+    };
+    let results: Vec<(usize, Result<Summary, String>)> = match args.jobs {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n.get())
+            .build()
+            .map_err(|e| CliError::io("thread pool", e))?
+            .install(|| todo.par_iter().map(|&k| run_one(k)).collect()),
+        None => todo.par_iter().map(|&k| run_one(k)).collect(),
+    };
+    drop(sink);
+
+    // The table, sorted by grid index (rows of earlier, resumed runs included).
+    let text = std::fs::read_to_string(&table_path).map_err(|e| CliError::io(table_path.display(), e))?;
+    let sorted = table::merge(&[(table_path.display().to_string(), text)])?;
+    let mut t = out.create(TABLE)?;
+    t.write_str(&sorted)?;
+    out.commit(TABLE, t)?;
+
+    let summaries: Vec<serde_json::Value> = results
         .iter()
-        .map(|r| match &r.result {
-            Ok(s) => serde_json::to_value(s).unwrap_or(serde_json::Value::Null),
-            Err(e) => serde_json::json!({"name": r.job.label, "status": "invalid", "error": e}),
+        .map(|(k, r)| match r {
+            Ok(s) => {
+                let mut v = serde_json::to_value(s).unwrap_or(serde_json::Value::Null);
+                if let Some(o) = v.as_object_mut() {
+                    o.insert("index".into(), (*k).into());
+                }
+                v
+            }
+            Err(e) => {
+                serde_json::json!({"index": k, "name": jobs[*k].label, "status": "invalid", "error": e})
+            }
         })
         .collect();
     let text = serde_json::to_string_pretty(&summaries).map_err(|e| CliError::io("summary.json", e))?;
@@ -60,17 +174,19 @@ pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
     js.write_str(&text)?;
     js.write_str("\n")?;
     out.commit("summary.json", js)?;
-    let invalid = rows.iter().filter(|r| r.result.is_err()).count();
-    let failed: Vec<&str> = rows
+
+    let invalid = results.iter().filter(|(_, r)| r.is_err()).count();
+    let failed: Vec<String> = results
         .iter()
-        .filter(|r| r.result.as_ref().map_or(true, |s| s.error.is_some()))
-        .map(|r| r.job.label.as_str())
+        .filter(|(_, r)| r.as_ref().map_or(true, |s| s.error.is_some()))
+        .map(|(k, _)| format!("{k} `{}`", jobs[*k].label))
         .collect();
     msg.result(format_args!(
-        "{} runs, {} failed; wrote {}",
-        rows.len(),
+        "{} runs ({} skipped as already done), {} failed; wrote {}",
+        results.len(),
+        done.len(),
         failed.len(),
-        out.path().join("summary.csv").display()
+        table_path.display()
     ))?;
     if failed.is_empty() {
         return Ok(());
@@ -78,7 +194,7 @@ pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
     let what = format!(
         "{} of {} runs failed: {}",
         failed.len(),
-        rows.len(),
+        results.len(),
         failed.join("; ")
     );
     Err(if invalid > 0 {
@@ -86,4 +202,42 @@ pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
     } else {
         CliError::simulation(what)
     })
+}
+
+/// One run: the scenario with the job's overrides, summary named by its label.
+fn run_job(job: &Job) -> Result<Summary, String> {
+    scenario::load_with_overrides(&job.path, &job.overrides)
+        .and_then(|l| scenario::run(&l))
+        .map(|o| {
+            let mut s = o.summary;
+            s.name = job.label.clone();
+            s
+        })
+        .map_err(|e| e.to_string())
+}
+
+/// The joint count of a job's robot (0 when its scenario does not load:
+/// that run's row is `invalid` anyway).
+fn joint_count(job: &Job) -> usize {
+    scenario::load_with_overrides(&job.path, &job.overrides)
+        .and_then(|l| scenario::build::robot_model(&l))
+        .map_or(0, |m| m.nv())
+}
+
+/// The grid indices already in the table of an interrupted sweep, which must
+/// have the same columns.
+fn finished_runs(path: &std::path::Path, header: &str) -> Result<Vec<usize>, CliError> {
+    let text = std::fs::read_to_string(path).map_err(|e| CliError::io(path.display(), e))?;
+    if !text.starts_with(header) {
+        return Err(CliError::usage(format!(
+            "--resume: {} has other columns than this sweep: not the same sweep",
+            path.display()
+        )));
+    }
+    // a row cut short by the interruption has no newline: it is run again
+    let complete = &text[..text.rfind('\n').map_or(0, |i| i + 1)];
+    if complete.len() < text.len() {
+        std::fs::write(path, complete).map_err(|e| CliError::io(path.display(), e))?;
+    }
+    Ok(complete.lines().skip(1).filter_map(table::row_index).collect())
 }

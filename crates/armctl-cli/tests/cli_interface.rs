@@ -87,7 +87,8 @@ fn typos_get_a_suggestion_and_exit_2() {
         let err = stderr(&o);
         assert!(
             err.contains(&format!("unrecognized subcommand '{typed}'"))
-                && err.contains(&format!("a similar subcommand exists: '{meant}'")),
+                && err.contains("similar subcommand")
+                && err.contains(&format!("'{meant}'")),
             "{typed}: {err}"
         );
     }
@@ -524,4 +525,203 @@ fn figures_number_joints_from_zero_and_name_li_han_state() {
     );
     assert!(!state.contains("estimated parameters"));
     assert!(!out.join("parameters.svg").exists());
+}
+
+/// Fields of a CSV line (quoted fields may hold commas).
+fn split_csv(line: &str) -> Vec<String> {
+    let mut out = vec![String::new()];
+    let mut quoted = false;
+    for c in line.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            ',' if !quoted => out.push(String::new()),
+            c => out.last_mut().unwrap().push(c),
+        }
+    }
+    out
+}
+
+/// A small sweep over the UR5 example: 2 × 2 grid plus a derived seed.
+fn ur5_sweep(d: &Path) -> PathBuf {
+    let base = repo("examples/ur5_computed_torque.toml");
+    std::fs::copy(&base, d.join("ur5.toml")).unwrap();
+    let f = d.join("grid.toml");
+    std::fs::write(
+        &f,
+        "base = \"ur5.toml\"\n[grid]\n\"controller.period_s\" = [0.008, 0.016]\n\"sim.duration_s\" = [0.4, 0.6]\n",
+    )
+    .unwrap();
+    f
+}
+
+#[test]
+fn sweep_table_is_tidy_and_sharded_merge_equals_unsharded() {
+    let d = tmp("shards");
+    let grid = ur5_sweep(&d);
+    let g = grid.to_str().unwrap();
+    let all = d.join("all");
+    let o = armctl(&[
+        "-q",
+        "sweep",
+        g,
+        "--out",
+        all.to_str().unwrap(),
+        "--seed",
+        "5",
+        "--jobs",
+        "2",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let table = std::fs::read_to_string(all.join("summary.csv")).unwrap();
+    let mut lines = table.lines();
+    let header = split_csv(lines.next().unwrap());
+    for col in [
+        "index",
+        "name",
+        "controller.period_s",
+        "sim.duration_s",
+        "seed",
+        "status",
+        "error",
+        "rms_hand_error_m",
+        "max_error_per_joint[0]",
+        "max_error_per_joint[5]",
+        "rms_error_second_half_per_joint[5]",
+    ] {
+        assert!(header.iter().any(|h| h == col), "column {col} in {header:?}");
+    }
+    assert!(
+        !header.iter().any(|h| h == "max_error_per_joint[6]"),
+        "UR5 has 6 joints"
+    );
+    let rows: Vec<Vec<String>> = lines.map(split_csv).collect();
+    assert_eq!(rows.len(), 4);
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    for (k, r) in rows.iter().enumerate() {
+        assert_eq!(r.len(), header.len(), "row {k}");
+        assert_eq!(r[col("index")], k.to_string(), "sorted by grid index");
+        assert_eq!(r[col("status")], "ok");
+        assert!(r[col("max_error_per_joint[3]")].parse::<f64>().is_ok());
+    }
+    let periods: Vec<&str> = rows.iter().map(|r| r[col("controller.period_s")].as_str()).collect();
+    assert!(
+        periods.contains(&"0.008") && periods.contains(&"0.016"),
+        "{periods:?}"
+    );
+    let seeds: Vec<&str> = rows.iter().map(|r| r[col("seed")].as_str()).collect();
+    assert!(
+        seeds.windows(2).all(|w| w[0] != w[1]),
+        "a seed per run: {seeds:?}"
+    );
+
+    // three shards, merged: the same bytes
+    let mut shard_dirs = Vec::new();
+    for i in 1..=3 {
+        let sd = d.join(format!("shard{i}"));
+        let o = armctl(&[
+            "-q",
+            "sweep",
+            g,
+            "--out",
+            sd.to_str().unwrap(),
+            "--seed=5",
+            "--shard",
+            &format!("{i}/3"),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "shard {i}: {}", stderr(&o));
+        shard_dirs.push(sd);
+    }
+    let one = std::fs::read_to_string(shard_dirs[0].join("summary.csv")).unwrap();
+    assert_eq!(one.lines().count(), 1 + 2, "shard 1/3 of 4 runs: runs 0 and 3");
+    let merged = d.join("merged");
+    let mut args = vec!["sweep-merge"];
+    args.extend(shard_dirs.iter().map(|p| p.to_str().unwrap()));
+    args.extend(["--out", merged.to_str().unwrap()]);
+    let o = armctl(&args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(merged.join("summary.csv")).unwrap(),
+        table,
+        "bit for bit"
+    );
+    // merging a shard twice is refused
+    let o = armctl(&[
+        "sweep-merge",
+        shard_dirs[0].to_str().unwrap(),
+        shard_dirs[0].to_str().unwrap(),
+        "--out",
+        d.join("twice").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(3));
+    assert!(stderr(&o).contains("two shards"), "{}", stderr(&o));
+    let o = armctl(&[
+        "sweep",
+        g,
+        "--out",
+        d.join("x").to_str().unwrap(),
+        "--shard",
+        "4/3",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn interrupted_sweep_resumes_where_it_stopped() {
+    let d = tmp("resume");
+    let grid = ur5_sweep(&d);
+    let g = grid.to_str().unwrap();
+    let out = d.join("out");
+    let o = armctl(&["-q", "sweep", g, "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let full = std::fs::read_to_string(out.join("summary.csv")).unwrap();
+    // as if stopped after two runs, in the middle of writing a third row
+    let kept: Vec<&str> = full.lines().take(3).collect();
+    std::fs::write(out.join("summary.csv"), kept.join("\n") + "\n2,ur5_comp").unwrap();
+    let o = armctl(&["sweep", g, "--out", out.to_str().unwrap(), "--resume"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("2 runs (2 skipped as already done)"),
+        "{}",
+        stdout(&o)
+    );
+    assert_eq!(std::fs::read_to_string(out.join("summary.csv")).unwrap(), full);
+    // --set changes the columns: resuming into that table is refused
+    let o = armctl(&[
+        "sweep",
+        g,
+        "--out",
+        out.to_str().unwrap(),
+        "--resume",
+        "--set",
+        "seed=3",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
+
+#[test]
+fn failed_sweep_runs_are_reported_with_their_reason() {
+    let d = tmp("sweepfail");
+    let base = repo("examples/ur5_computed_torque.toml");
+    std::fs::copy(&base, d.join("ur5.toml")).unwrap();
+    let f = d.join("bad.toml");
+    std::fs::write(
+        &f,
+        "base = \"ur5.toml\"\n[grid]\n\"controller.period_s\" = [0.016, -1.0]\n",
+    )
+    .unwrap();
+    let o = armctl(&[
+        "-q",
+        "sweep",
+        f.to_str().unwrap(),
+        "--out",
+        d.join("o").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("armctl: warning: run 1 ") && err.contains("period_s"),
+        "{err}"
+    );
+    let table = std::fs::read_to_string(d.join("o/summary.csv")).unwrap();
+    assert!(table.lines().nth(2).unwrap().contains(",invalid,"), "{table}");
 }
