@@ -365,9 +365,11 @@ fn built_in_robots_work_from_a_copied_binary() {
 
 #[test]
 fn out_is_validated_before_any_work() {
-    let scenario = repo("examples/puma560_pd_gravity.toml");
-    let s = scenario.to_str().unwrap();
     let d = tmp("outcheck");
+    // An invalid scenario: had it been read first, the error would be about it (status 3).
+    let broken = d.join("broken.toml");
+    std::fs::write(&broken, "[robot\nmodel = ").unwrap();
+    let s = broken.to_str().unwrap();
     let file = d.join("a-file");
     std::fs::write(&file, "x").unwrap();
     for (out, code, needle) in [
@@ -377,16 +379,9 @@ fn out_is_validated_before_any_work() {
         (file.to_str().unwrap(), 5, "not a directory"),
         ("/proc/armctl-x", 5, "/proc/armctl-x"),
     ] {
-        let start = std::time::Instant::now();
         let o = armctl(&["run", s, "--out", out, "--no-plots"]);
         assert_eq!(o.status.code(), Some(code), "--out {out:?}: {}", stderr(&o));
         assert!(stderr(&o).contains(needle), "--out {out:?}: {}", stderr(&o));
-        // refused before the scenario is even built (that takes seconds)
-        assert!(
-            start.elapsed().as_secs_f64() < 5.0,
-            "--out {out:?} took {:?}",
-            start.elapsed()
-        );
         let o = armctl(&["sweep", s, "--out", out]);
         assert_eq!(o.status.code(), Some(code), "sweep --out {out:?}: {}", stderr(&o));
     }
@@ -603,7 +598,10 @@ fn sweep_table_is_tidy_and_sharded_merge_equals_unsharded() {
         assert_eq!(r[col("status")], "ok");
         assert!(r[col("max_error_per_joint[3]")].parse::<f64>().is_ok());
     }
-    let periods: Vec<&str> = rows.iter().map(|r| r[col("controller.period_s")].as_str()).collect();
+    let periods: Vec<&str> = rows
+        .iter()
+        .map(|r| r[col("controller.period_s")].as_str())
+        .collect();
     assert!(
         periods.contains(&"0.008") && periods.contains(&"0.016"),
         "{periods:?}"
