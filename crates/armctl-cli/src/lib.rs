@@ -15,6 +15,7 @@ pub mod error;
 mod inspect;
 mod io;
 mod outdir;
+mod plot;
 mod run;
 pub mod states;
 mod sweep;
@@ -53,6 +54,8 @@ enum Command {
     Sweep(sweep::SweepArgs),
     /// Join the summary tables of a sharded sweep (`sweep --shard I/N`).
     SweepMerge(sweep_merge::SweepMergeArgs),
+    /// Draw columns of a log.csv or summary.csv to PNG or SVG.
+    Plot(plot::PlotArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
     Completions(completions::CompletionsArgs),
 }
@@ -65,6 +68,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
         Command::Run(a) => run::main(a, msg),
         Command::Sweep(a) => sweep::main(a, msg),
         Command::SweepMerge(a) => sweep_merge::main(a),
+        Command::Plot(a) => plot::main(a),
         Command::Completions(a) => completions::main(a, &mut Cli::command()),
     }
 }

@@ -723,3 +723,82 @@ fn failed_sweep_runs_are_reported_with_their_reason() {
     let table = std::fs::read_to_string(d.join("o/summary.csv")).unwrap();
     assert!(table.lines().nth(2).unwrap().contains(",invalid,"), "{table}");
 }
+
+#[test]
+fn plot_draws_log_columns_and_sweep_metrics() {
+    let d = tmp("plot");
+    let grid = ur5_sweep(&d);
+    let sw = d.join("sw");
+    let o = armctl(&[
+        "-q",
+        "sweep",
+        grid.to_str().unwrap(),
+        "--out",
+        sw.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let table = sw.join("summary.csv");
+    let fig = d.join("period.svg");
+    let o = armctl(&[
+        "plot",
+        table.to_str().unwrap(),
+        "--x",
+        "controller.period_s",
+        "--y",
+        "rms_hand_error_m",
+        "--by",
+        "sim.duration_s",
+        "--out",
+        fig.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let svg = std::fs::read_to_string(&fig).unwrap();
+    // one line per value of the second parameter, named in the legend
+    assert!(
+        svg.contains("sim.duration_s = 0.4") && svg.contains("sim.duration_s = 0.6"),
+        "legend"
+    );
+
+    let run = d.join("run");
+    let scenario = repo("examples/ur5_computed_torque.toml");
+    let o = armctl(&[
+        "-q",
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        run.to_str().unwrap(),
+        "--no-plots",
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+    let png = d.join("joint0.png");
+    let log = run.join("log.csv");
+    let o = armctl(&[
+        "plot",
+        log.to_str().unwrap(),
+        "--y",
+        "q_0,qref_0",
+        "--y",
+        "u_0",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(&std::fs::read(&png).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
+    // unknown column: invalid input, naming the columns there are
+    let o = armctl(&[
+        "plot",
+        log.to_str().unwrap(),
+        "--y",
+        "q_9",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(3));
+    assert!(
+        stderr(&o).contains("no column `q_9`") && stderr(&o).contains("qref_0"),
+        "{}",
+        stderr(&o)
+    );
+    let o = armctl(&["plot", log.to_str().unwrap(), "--y", "q_0", "--out", "fig.pdf"]);
+    assert_eq!(o.status.code(), Some(2));
+}
