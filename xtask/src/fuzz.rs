@@ -256,10 +256,25 @@ fn update_corpus(root: &Path, cargo: &str, bin: &Path, queue: &Path, corpus: &Pa
         .arg(bin)
         .env("AFL_SKIP_CPUFREQ", "1")
         .stdout(Stdio::null())
+        .stderr(Stdio::null())
         .status()
         .map_err(|e| format!("cargo afl cmin: {e}"))?;
     if !status.success() {
         return Err(format!("cargo afl cmin failed ({status})"));
+    }
+    let mut minimised = input_files(&tmp)?;
+    if minimised.is_empty() {
+        // Seen with afl.rs 0.18's afl-cmin on these persistent-mode targets:
+        // it records the binary's map but no trace per input. Keep the queue
+        // entries AFL++ itself saved for new coverage instead.
+        eprintln!("xtask fuzz: afl-cmin kept nothing; using the queue entries marked +cov");
+        minimised = input_files(queue)?
+            .into_iter()
+            .filter(|p| {
+                p.file_name()
+                    .is_some_and(|n| n.to_string_lossy().contains("+cov"))
+            })
+            .collect();
     }
     for old in input_files(corpus)? {
         if old
@@ -270,7 +285,7 @@ fn update_corpus(root: &Path, cargo: &str, bin: &Path, queue: &Path, corpus: &Pa
         }
     }
     let mut kept = 0;
-    for f in input_files(&tmp)? {
+    for f in minimised {
         let data = std::fs::read(&f).map_err(|e| format!("{}: {e}", f.display()))?;
         let dest = corpus.join(format!("cov-{:016x}", fnv1a(&data)));
         std::fs::write(&dest, &data).map_err(|e| format!("{}: {e}", dest.display()))?;
