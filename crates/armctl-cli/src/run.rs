@@ -129,16 +129,19 @@ pub(crate) fn check_readable(path: &Path) -> Result<(), CliError> {
         .map_err(|e| CliError::io(path.display(), format!("cannot read: {e}")))
 }
 
+/// The `--set KEY=VALUE` options (of `run` and `sweep`) as overrides.
+pub(crate) fn parse_sets(sets: &[String]) -> Result<Vec<(String, toml::Value)>, CliError> {
+    sets.iter()
+        .map(|s| parse_override(s))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| CliError::usage(format!("--set: {e}")))
+}
+
 /// Runs the subcommand.
 pub fn main(p: RunArgs, msg: Messages) -> Result<(), CliError> {
     check_readable(&p.scenario)?;
     let out = OutDir::prepare(&p.out, p.force)?;
-    let overrides = p
-        .sets
-        .iter()
-        .map(|s| parse_override(s))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| CliError::usage(format!("--set: {e}")))?;
+    let overrides = parse_sets(&p.sets)?;
     let loaded = scenario::load_with_overrides(&p.scenario, &overrides).map_err(CliError::input)?;
     let mut built = scenario::build(&loaded).map_err(CliError::input)?;
     for w in &built.warnings {

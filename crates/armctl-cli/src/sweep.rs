@@ -13,7 +13,7 @@ use std::io::Write as _;
 use std::path::PathBuf;
 use std::sync::Mutex;
 
-use armctl_scenario::sweep::{self, parse_override, Job};
+use armctl_scenario::sweep::{self, Job};
 use armctl_scenario::{self as scenario, Summary};
 use rayon::prelude::*;
 
@@ -68,12 +68,7 @@ pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
     } else {
         OutDir::prepare(&args.out, args.force)?
     };
-    let sets = args
-        .sets
-        .iter()
-        .map(|s| parse_override(s))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| CliError::usage(format!("--set: {e}")))?;
+    let sets = crate::run::parse_sets(&args.sets)?;
     let mut jobs = sweep::jobs_from_files(&args.files).map_err(CliError::input)?;
     if jobs.is_empty() {
         return Err(CliError::input("the sweep has no runs"));
