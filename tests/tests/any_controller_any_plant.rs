@@ -24,19 +24,35 @@ const PLANTS: &[(&str, &str)] = &[
     ),
 ];
 
-/// (kind, output is voltage, its `[controller.*]` table with `{W}` = the
+/// (kind, output is voltage, its settings in `[controller]` with `{W}` = the
 /// wrist-gain scale: the bare PUMA wrist inertias are tiny (down to ~4e-5
 /// kg m², papers.md), so joint-space gains there are 1000× smaller without
 /// the reflected rotor inertia)
 const CONTROLLERS: &[(&str, bool, &str)] = &[
     ("koivo_guo_siso", true, "[controller.stc]\npreset = \"guarded\""),
     ("koivo_guo_mimo", true, "[controller.stc]\npreset = \"guarded\""),
-    ("li_han", false, "[controller.li_han]\ngain = \"nonlinear\"\njoint_damping = [30, 30, 30, {1}, {1}, {1}]"),
-    ("joint_pd", false, "[controller.pd]\nkp = [2000, 2000, 2000, {50}, {50}, {50}]\nkv = [80, 80, 80, {4}, {4}, {4}]"),
-    ("pd_gravity", false, "[controller.pd]\nkp = [400, 400, 400, {30}, {30}, {30}]\nkv = [40, 40, 40, {3}, {3}, {3}]"),
-    ("computed_torque", false, "[controller.pd]\nkp = 400.0\nkv = 40.0"),
-    ("rmrc", false, "[controller.rmrc]\ntask_gain = 10.0\nkp = [200, 200, 200, {20}, {20}, {20}]\nkv = [40, 40, 40, {3}, {3}, {3}]"),
-    ("osc", false, "[controller.osc]\nkp = 200.0\nkv = 30.0\nnull_damping = {2}"),
+    (
+        "li_han",
+        false,
+        "gain = { nonlinear = { k = 300.0, c = 0.07 } }\njoint_damping = [30, 30, 30, {1}, {1}, {1}]",
+    ),
+    (
+        "joint_pd",
+        false,
+        "kp = [2000, 2000, 2000, {50}, {50}, {50}]\nkv = [80, 80, 80, {4}, {4}, {4}]",
+    ),
+    (
+        "pd_gravity",
+        false,
+        "kp = [400, 400, 400, {30}, {30}, {30}]\nkv = [40, 40, 40, {3}, {3}, {3}]",
+    ),
+    ("computed_torque", false, "kp = 400.0\nkv = 40.0"),
+    (
+        "rmrc",
+        false,
+        "task_gain = 10.0\nkp = [200, 200, 200, {20}, {20}, {20}]\nkv = [40, 40, 40, {3}, {3}, {3}]",
+    ),
+    ("osc", false, "kp = 200.0\nkv = 30.0\nnull_damping = {2}"),
 ];
 
 /// Replaces `{x}` by x·scale.
@@ -45,9 +61,12 @@ fn wrist_gains(table: &str, scale: f64) -> String {
     let mut rest = table;
     while let Some(a) = rest.find('{') {
         let b = rest[a..].find('}').expect("closing brace") + a;
-        let v: f64 = rest[a + 1..b].parse().expect("a number");
         out.push_str(&rest[..a]);
-        out.push_str(&format!("{}", v * scale));
+        match rest[a + 1..b].parse::<f64>() {
+            Ok(v) => out.push_str(&format!("{}", v * scale)),
+            // an inline table, not a placeholder
+            Err(_) => out.push_str(&rest[a..=b]),
+        }
         rest = &rest[b + 1..];
     }
     out.push_str(rest);
@@ -69,14 +88,14 @@ position_sigma_revolute_rad = 1e-4
 [controller]
 kind = "{kind}"
 period_s = 0.005
-adapter = "{adapter}"
+adapter = {adapter}
 {table}
 [reference]
-path = "line"
+kind = "line"
 from_m = [0.45, -0.15, 0.35]
 to_m = [0.45, -0.05, 0.35]
 duration_s = 1.0
-hold_s = 0.5
+hold = 0.5
 provide = "both"
 ik_seed = [0.0, 0.8, -2.4, 0.0, 0.6, 0.0]
 "#
@@ -90,25 +109,28 @@ fn every_controller_runs_on_every_plant() {
     for (plant_name, plant) in PLANTS {
         let plant_is_voltage = plant.contains("dc_motor");
         for (kind, voltage, table) in CONTROLLERS {
-            let adapter = match (voltage, plant_is_voltage) {
+            let (name, adapter) = match (voltage, plant_is_voltage) {
                 // the PUMA motors' gain (0.75 N m/V at the wrist) would fling the bare
                 // wrist (4e-5 kg m²) before the estimator learns; a weaker amplifier
-                (true, false) if !plant.contains("motors") => {
-                    "voltage_to_torque\"\nadapter_torque_per_volt = [5, 5, 5, 0.01, 0.01, 0.01]\n#\""
-                }
-                (true, false) => "voltage_to_torque\"\nadapter_motors = \"puma560",
-                (false, true) => "torque_to_voltage",
-                _ => "none",
+                (true, false) if !plant.contains("motors") => (
+                    "voltage_to_torque",
+                    "{ voltage_to_torque = { torque_per_volt = [5, 5, 5, 0.01, 0.01, 0.01] } }",
+                ),
+                (true, false) => (
+                    "voltage_to_torque",
+                    "{ voltage_to_torque = { motors = \"puma560\" } }",
+                ),
+                (false, true) => ("torque_to_voltage", "\"torque_to_voltage\""),
+                _ => ("none", "\"none\""),
             };
             let scale = if plant.contains("motors") { 1.0 } else { 1e-3 };
             let text = scenario(plant, kind, adapter, &wrist_gains(table, scale));
-            let adapter = adapter.split('"').next().unwrap_or(adapter);
-            let label = format!("{kind} on {plant_name} (adapter {adapter})");
+            let label = format!("{kind} on {plant_name} (adapter {name})");
             let loaded = load_str(&text, &label, Path::new(".")).unwrap();
             let mut built = match build(&loaded) {
                 Ok(b) => b,
                 Err(e) => {
-                    failures.push(format!("{label}: build: {e}"));
+                    failures.push(format!("{label}: build: {}", armctl_scenario::error_chain(&e)));
                     continue;
                 }
             };
@@ -151,13 +173,10 @@ fn a_mismatched_command_kind_without_adapter_is_refused_before_the_run() {
     let text = scenario(
         PLANTS[2].1,
         "computed_torque",
-        "none",
+        "\"none\"",
         &wrist_gains(CONTROLLERS[5].2, 1.0),
     );
     let e = build(&load_str(&text, "t", Path::new(".")).unwrap()).expect_err("refused");
-    assert!(
-        e.to_string()
-            .contains("outputs Torque but the plant takes Voltage"),
-        "{e}"
-    );
+    let e = armctl_scenario::error_chain(&e);
+    assert!(e.contains("outputs Torque but the plant takes Voltage"), "{e}");
 }

@@ -11,12 +11,13 @@
 //!     model) the voltage-driven controllers rely on.
 #![allow(clippy::needless_range_loop)]
 
+use armctl_control::MotorParameters as DcMotor;
 use armctl_control::{
     BlockStc, BlockStcConfig, BlockWeight, Controller, EpsilonPolicy, Measurement, Reference, SisoStc,
     SisoStcConfig,
 };
 use armctl_dynamics::robots;
-use armctl_sim::{DcMotor, Integrator, JointDrive, Plant, RigidBodyPlant, Rng, SensorModel};
+use armctl_sim::{Integrator, JointDrive, Plant, RigidBodyPlant, Rng, SensorModel};
 use armctl_trajectory::JointSample;
 use nalgebra::{DVector, Vector3};
 

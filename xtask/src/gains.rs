@@ -105,7 +105,8 @@ pub fn scenario_gains() -> Result<Vec<ScenarioGain>, String> {
         .map(|d| d.reflected_inertia())
         .collect();
     let stanford = robots::stanford();
-    let stanford_arm: Vec<f64> = armctl_sim::drive::presets::stanford()
+    let stanford_arm: Vec<f64> = armctl_control::MotorPreset::Stanford
+        .motors()
         .iter()
         .map(|m| m.rotor_inertia * m.gear_ratio * m.gear_ratio)
         .collect();
@@ -123,32 +124,32 @@ pub fn scenario_gains() -> Result<Vec<ScenarioGain>, String> {
         "lh3_triangle.toml",
         "lh3_moving_target.toml",
     ] {
-        out.push((f, "controller.li_han.joint_damping", kd3_const.clone()));
+        out.push((f, "controller.joint_damping", kd3_const.clone()));
     }
-    out.push(("lh3_curve_gain18.toml", "controller.li_han.joint_damping", kd3_18));
+    out.push(("lh3_curve_gain18.toml", "controller.joint_damping", kd3_18));
     out.push((
         "puma_curve17.toml",
-        "controller.li_han.joint_damping",
+        "controller.joint_damping",
         r(li_han_damping(&puma, &q6, &arm, beta18)?),
     ));
     out.push((
         "puma_curve17_constant.toml",
-        "controller.li_han.joint_damping",
+        "controller.joint_damping",
         r(li_han_damping(&puma, &q6, &arm, 300.0)?),
     ));
-    out.push(("lh3_joint_pd.toml", "controller.pd.kp", r(kp3)));
-    out.push(("lh3_joint_pd.toml", "controller.pd.kv", r(kv3)));
-    out.push(("puma_joint_pd.toml", "controller.pd.kp", r(kpp)));
-    out.push(("puma_joint_pd.toml", "controller.pd.kv", r(kvp)));
-    out.push(("kg_joint_pd.toml", "controller.pd.kp", r(kps)));
-    out.push(("kg_joint_pd.toml", "controller.pd.kv", r(kvs)));
+    out.push(("lh3_joint_pd.toml", "controller.kp", r(kp3)));
+    out.push(("lh3_joint_pd.toml", "controller.kv", r(kv3)));
+    out.push(("puma_joint_pd.toml", "controller.kp", r(kpp)));
+    out.push(("puma_joint_pd.toml", "controller.kv", r(kvp)));
+    out.push(("kg_joint_pd.toml", "controller.kp", r(kps)));
+    out.push(("kg_joint_pd.toml", "controller.kv", r(kvs)));
     for f in [
         "lh3_computed_torque.toml",
         "puma_computed_torque.toml",
         "kg_computed_torque.toml",
     ] {
-        out.push((f, "controller.pd.kp", vec![ct_kp]));
-        out.push((f, "controller.pd.kv", vec![ct_kv]));
+        out.push((f, "controller.kp", vec![ct_kp]));
+        out.push((f, "controller.kv", vec![ct_kv]));
     }
     Ok(out)
 }

@@ -12,11 +12,11 @@
 //! run (missing or broken scenario, invalid settings, a panic) is a *run
 //! failure*; the others still run, and the binary exits non-zero.
 
+pub mod drives;
 pub mod experiments;
 pub mod figures;
 pub mod gains;
 pub mod model;
-pub mod progress;
 pub mod report;
 pub mod scenarios;
 
@@ -160,7 +160,7 @@ pub fn reproduce(opts: &Options) -> Result<Summary, XtaskError> {
         out_dir: out.clone(),
         scenario_dir: opts.scenario_dir.clone(),
     };
-    let progress = progress::Progress::new(selected.len(), opts.progress);
+    let progress = armctl_scenario::ProgressBar::new("reproduce", selected.len(), opts.progress);
     // Longest first would balance better, but registry order keeps the
     // output order stable; rayon's work stealing evens out the rest.
     let ran: Vec<Ran> = pool.install(|| {

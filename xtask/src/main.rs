@@ -11,13 +11,16 @@ USAGE:
     cargo xtask reproduce [--quick] [--out DIR] [--only ID...] [--jobs N] [--no-progress]
     cargo xtask list
     cargo xtask gains
+    cargo xtask drives
 
 reproduce  runs both papers' experiments and writes REPORT.md, summary.json,
            figures/ and logs/ to DIR (default target/reproduce). Exit status 1
            if any experiment could not run (a claim that is not met is
            reported as FAIL, not an error); 2 on bad usage or unwritable output.
 list       prints the experiment ids.
-gains      prints the scenario gains by the rules of xtask/src/gains.rs.";
+gains      prints the scenario gains by the rules of xtask/src/gains.rs.
+drives     derives the Stanford arm's DC-motor preset for the Koivo–Guo line
+           (xtask/src/drives.rs) and prints it with the shipped preset's margins.";
 
 fn parse(args: &[String]) -> Result<xtask::Options, String> {
     let mut opts = xtask::Options::new();
@@ -68,6 +71,16 @@ fn main() -> ExitCode {
             }
             Err(e) => {
                 eprintln!("xtask: error: {e}");
+                ExitCode::FAILURE
+            }
+        },
+        Some("drives") => match xtask::drives::koivo_guo_line_demand() {
+            Ok(demand) => {
+                print!("{}", xtask::drives::report(&demand));
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("xtask: error: {}", armctl_scenario::error_chain(&e));
                 ExitCode::FAILURE
             }
         },

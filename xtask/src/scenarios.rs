@@ -1,14 +1,13 @@
-//! Running the scenario files of `xtask/scenarios/` through the simulator's
-//! public scenario API (`armctl_scenario::{load_with_overrides, run}`),
-//! writing their logs, and reading series out of a log for figures.
+//! Running the scenario files of `xtask/scenarios/` through the public
+//! scenario API (`armctl_scenario::{load_with_overrides, run}`) and writing
+//! their logs. Series and figures of a log are `armctl_scenario::figures`.
 
 use crate::model::{Ctx, Outcome, RunFailure};
 use armctl_scenario as scenario;
-use armctl_sim::log::{Layout, Log};
+use armctl_sim::log::Log;
 use std::path::PathBuf;
 
-/// A dotted-key override of a scenario value.
-pub type Override = (String, toml::Value);
+pub use armctl_scenario::Override;
 
 /// `key = x`.
 pub fn float(key: &str, x: f64) -> Override {
@@ -88,8 +87,9 @@ pub fn run(ctx: &Ctx, file: &str, overrides: &[Override]) -> Result<Run, RunFail
     } else {
         scenario::load_with_overrides(&p, overrides)
     }
-    .map_err(|e| RunFailure(e.to_string()))?;
-    let out = scenario::run(&loaded).map_err(|e| RunFailure(format!("{}: {e}", p.display())))?;
+    .map_err(|e| RunFailure(scenario::error_chain(&e)))?;
+    let out = scenario::run(&loaded)
+        .map_err(|e| RunFailure(format!("{}: {}", p.display(), scenario::error_chain(&e))))?;
     Ok(Run {
         file: file.to_string(),
         overrides: overrides.iter().map(|(k, v)| format!("`{k} = {v}`")).collect(),
@@ -107,87 +107,4 @@ pub fn write_log(ctx: &Ctx, outcome: &mut Outcome, name: &str, log: &Log) -> Res
         .map_err(|e| RunFailure(format!("{}: {e}", path.display())))?;
     outcome.logs.push(rel);
     Ok(())
-}
-
-/// Time column.
-pub fn times(log: &Log) -> Vec<f64> {
-    log.column(Layout::T)
-}
-
-/// True and reference position of joint `j`.
-pub fn joint(log: &Log, j: usize) -> (Vec<f64>, Vec<f64>) {
-    let l = log.layout;
-    (log.column(l.q() + j), log.column(l.qref() + j))
-}
-
-/// Applied (after saturation) command of joint `j`.
-pub fn applied(log: &Log, j: usize) -> Vec<f64> {
-    log.column(log.layout.ua() + j)
-}
-
-/// Hand position error ‖p − p_ref‖ per sample (m).
-pub fn hand_error(log: &Log) -> Vec<f64> {
-    let l = log.layout;
-    log.rows()
-        .map(|r| {
-            (0..3)
-                .map(|c| (r[l.tip() + c] - r[l.tipref() + c]).powi(2))
-                .sum::<f64>()
-                .sqrt()
-        })
-        .collect()
-}
-
-/// Hand position component `c` (0 = x) and its reference.
-pub fn hand(log: &Log, c: usize) -> (Vec<f64>, Vec<f64>) {
-    let l = log.layout;
-    (log.column(l.tip() + c), log.column(l.tipref() + c))
-}
-
-/// Unit of joint `j`'s position ("m" for prismatic, else "rad").
-pub fn unit(log: &Log, j: usize) -> &'static str {
-    if log.prismatic.get(j).copied().unwrap_or(false) {
-        "m"
-    } else {
-        "rad"
-    }
-}
-
-/// A kind of parameter and its named series.
-pub type ParameterGroup = (String, Vec<(String, Vec<f64>)>);
-
-/// Controller parameter series grouped by kind: names `joint{j}.{kind}`
-/// (`kind` up to a `[`), one panel per kind, one series per parameter.
-pub fn parameter_groups(log: &Log) -> Vec<ParameterGroup> {
-    let base = log.layout.params();
-    let mut groups: Vec<ParameterGroup> = Vec::new();
-    for (i, name) in log.parameter_names().iter().enumerate() {
-        let (who, kind) = name.split_once('.').unwrap_or(("", name));
-        let kind_key = kind.split('[').next().unwrap_or(kind).to_string();
-        let label = if who.is_empty() {
-            name.to_string()
-        } else {
-            // joint0 → joint 1 (the report numbers joints from 1).
-            let idx = who
-                .trim_start_matches("joint")
-                .parse::<usize>()
-                .map_or(who.to_string(), |j| format!("joint {}", j + 1));
-            // `a2[3]` (block MIMO: the entry multiplying joint 4's v(k−2)) → `, v4`.
-            let rest = &kind[kind_key.len()..];
-            match rest
-                .trim_start_matches('[')
-                .trim_end_matches(']')
-                .parse::<usize>()
-            {
-                Ok(col) if !rest.is_empty() => format!("{idx}, v{}", col + 1),
-                _ => format!("{idx}{rest}"),
-            }
-        };
-        let series = log.column(base + i);
-        match groups.iter_mut().find(|(k, _)| *k == kind_key) {
-            Some((_, v)) => v.push((label, series)),
-            None => groups.push((kind_key, vec![(label, series)])),
-        }
-    }
-    groups
 }

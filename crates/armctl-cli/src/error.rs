@@ -20,6 +20,17 @@ impl CliError {
     pub fn failed(msg: impl fmt::Display) -> Self {
         CliError::Failed(msg.to_string())
     }
+    /// A failure from an error and its whole `source()` chain, on one line.
+    pub fn chain(e: &(dyn std::error::Error + 'static)) -> Self {
+        let mut msg = e.to_string();
+        let mut cur = e.source();
+        while let Some(s) = cur {
+            msg.push_str(": ");
+            msg.push_str(&s.to_string());
+            cur = s.source();
+        }
+        CliError::Failed(msg)
+    }
     /// The process exit status for this error.
     pub fn exit_code(&self) -> i32 {
         match self {

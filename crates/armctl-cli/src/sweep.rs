@@ -25,16 +25,13 @@ pub fn main(args: &[String]) -> Result<(), CliError> {
     if files.is_empty() {
         return Err(CliError::usage(format!("no scenario or sweep file ({USAGE})")));
     }
-    let jobs = sweep::jobs_from_files(&files).map_err(CliError::failed)?;
+    let jobs = sweep::jobs_from_files(&files).map_err(|e| CliError::chain(&e))?;
     if jobs.is_empty() {
         return Err(CliError::failed("the sweep has no runs"));
     }
-    let bar = std::sync::Mutex::new(crate::run::ProgressBar::new("sweep", true));
-    let rows = sweep::run_jobs(&jobs, &|done, total| {
-        if let Ok(mut b) = bar.lock() {
-            b.draw(done, total);
-        }
-    });
+    let bar = armctl_scenario::ProgressBar::new("sweep", jobs.len(), true);
+    let rows = sweep::run_jobs(&armctl_scenario::Builder::new(), &jobs, Some(&bar));
+    bar.close();
     std::fs::create_dir_all(&out).map_err(|e| CliError::failed(format!("{}: {e}", out.display())))?;
     let table = out.join("summary.csv");
     std::fs::write(&table, sweep::table_csv(&rows))
@@ -43,7 +40,11 @@ pub fn main(args: &[String]) -> Result<(), CliError> {
         .iter()
         .map(|r| match &r.result {
             Ok(s) => serde_json::to_value(s).unwrap_or(serde_json::Value::Null),
-            Err(e) => serde_json::json!({"name": r.job.label, "status": "invalid", "error": e}),
+            Err(e) => serde_json::json!({
+                "name": r.job.label,
+                "status": "invalid",
+                "error": armctl_scenario::error_chain(e),
+            }),
         })
         .collect();
     let js = out.join("summary.json");

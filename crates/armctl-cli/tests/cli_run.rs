@@ -36,15 +36,15 @@ position_sigma_revolute_rad = 1e-4
 [controller]
 kind = "pd_gravity"
 period_s = 0.005
-[controller.pd]
 kp = [400, 400, 400, 30, 30, 30]
 kv = [40, 40, 40, 3, 3, 3]
+
 [reference]
-path = "joint_quintic"
+kind = "joint_quintic"
 q_start = [0, 0, 0, 0, 0, 0]
 q_target = [0.2, -0.2, 0.3, 0.1, 0.2, -0.1]
 duration_s = 0.4
-hold_s = 0.1
+hold = 0.1
 "#;
 
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
@@ -105,7 +105,8 @@ fn bad_scenarios_fail_with_file_line_column() {
     let f = write(&d, "neg.toml", &SCENARIO.replace("1e-4", "-1e-4"));
     let r = armctl_on("run", &f, &d.join("o"), &[]);
     assert_eq!(r.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&r.stderr).contains("position_sigma_revolute_rad"));
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(err.contains("plant.sensors") && err.contains("noise σ"), "{err}");
     // usage errors exit 2
     let r = armctl().args(["run", f.to_str().unwrap()]).output().unwrap();
     assert_eq!(r.status.code(), Some(2));

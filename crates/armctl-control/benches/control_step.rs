@@ -154,7 +154,7 @@ fn bench(c: &mut Criterion) {
         (
             "computed_torque+voltage_adapter",
             Box::new(
-                VoltageAdapter::new(
+                TorqueToVoltage::new(
                     ComputedTorque::new(model.clone(), t, &[100.0; 6], &[20.0; 6]).unwrap(),
                     motors,
                     InverseMotorTerms::default(),

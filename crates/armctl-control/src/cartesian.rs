@@ -5,7 +5,7 @@
 use crate::interface::{ControlError, Measurement, Reference, ReferenceKind};
 use crate::util;
 use armctl_dynamics::{self as dynamics, Data, FrameId, Model, ReferenceFrame};
-use armctl_trajectory::CartesianSample;
+use armctl_trajectory::{orientation_error, CartesianSample};
 use nalgebra::{UnitQuaternion, Vector3, Vector6};
 
 /// Which task coordinates a Cartesian controller regulates.
@@ -26,14 +26,6 @@ impl TaskSpace {
             TaskSpace::Pose => 6,
         }
     }
-}
-
-/// Orientation error φ = log(R R_dᵀ) as a rotation vector in world axes
-/// (axis · angle, angle ∈ [0, π]). `d/dt ½‖φ‖² = φᵀ ω`, so −β J_ωᵀ φ is the
-/// gradient of the potential ½β‖φ‖²: the Li–Han (15) argument carries over
-/// to orientation.
-pub fn orientation_error(current: &UnitQuaternion<f64>, desired: &UnitQuaternion<f64>) -> Vector3<f64> {
-    (current * desired.inverse()).scaled_axis()
 }
 
 /// The controller-side kinematic model: model, scratch and tip frame.

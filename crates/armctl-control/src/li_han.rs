@@ -11,8 +11,14 @@ use armctl_dynamics::{self as dynamics, Data, FrameId, Model};
 use armctl_trajectory::CartesianSample;
 use nalgebra::Vector6;
 
-/// The spring gain β as a function of the error norm r = ‖ΔX‖.
+/// The spring gain β as a function of the error norm r = ‖ΔX‖. In a
+/// scenario file: `{ constant = 300.0 }` or `{ nonlinear = { k = 300.0, c = 0.07 } }`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(rename_all = "snake_case", deny_unknown_fields)
+)]
 pub enum LiHanGain {
     /// Constant β (N/m for position, N m/rad for orientation): Li–Han (14).
     Constant(f64),
@@ -209,7 +215,7 @@ impl Lyapunov {
 /// potential of the gain ([`LiHanGain::potential`]); along the closed loop
 /// of (14) with exact gravity compensation and a constant target,
 /// dV/dt = −q̇ᵀ K_d q̇ − q̇ᵀ F (16). For [`TaskSpace::Pose`] the orientation
-/// term P_o(‖φ‖) is added (see [`crate::orientation_error`]).
+/// term P_o(‖φ‖) is added (see [`armctl_trajectory::orientation_error`]).
 #[allow(clippy::too_many_arguments)]
 pub fn lyapunov(
     model: &Model,
@@ -231,7 +237,7 @@ pub fn lyapunov(
         let qdes = target
             .orientation
             .ok_or(ControlError::MissingOrientation { t: f64::NAN })?;
-        let phi = crate::cartesian::orientation_error(&pose.rotation, &qdes);
+        let phi = armctl_trajectory::orientation_error(&pose.rotation, &qdes);
         potential += orientation_gain.potential(phi.norm());
     }
     Ok(Lyapunov { kinetic, potential })

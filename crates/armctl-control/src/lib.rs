@@ -8,8 +8,9 @@
 //! - Baselines: [`JointPd`] (PD, PD + gravity), [`ComputedTorque`],
 //!   [`ResolvedRate`] (RMRC with damped least squares),
 //!   [`OperationalSpace`] (Khatib).
-//! - [`MotorParameters`] and [`VoltageAdapter`]: the DC-drive contract with
-//!   the plant, and a torque controller driving a voltage plant.
+//! - [`MotorParameters`], [`MotorPreset`], [`TorqueToVoltage`] and
+//!   [`VoltageToTorque`]: the DC-drive model shared with the plant, its
+//!   presets, and the two adapters between torque and voltage commands.
 //!
 //! Every constructor validates its gains and dimensions (typed
 //! [`ControlError`]); every `step` allocates nothing and either writes a
@@ -52,10 +53,10 @@ mod util;
 pub use baselines::{
     ComputedTorque, JointPd, OperationalSpace, OperationalSpaceConfig, ResolvedRate, ResolvedRateConfig,
 };
-pub use cartesian::{orientation_error, TaskSpace};
+pub use cartesian::TaskSpace;
 pub use interface::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
 pub use li_han::{lyapunov, GravityCompensation, LiHanConfig, LiHanController, LiHanGain, Lyapunov};
-pub use motor::{InverseMotorTerms, MotorParameters, VoltageAdapter};
+pub use motor::{InverseMotorTerms, MotorParameters, MotorPreset, TorqueToVoltage, VoltageToTorque};
 pub use stc::{
     koivo_guo_law, BlockStc, BlockStcConfig, BlockWeight, DegeneratePolicy, EpsilonPolicy, GainFloor,
     SisoStc, SisoStcConfig, VelocityReference,

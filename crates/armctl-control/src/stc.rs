@@ -32,10 +32,17 @@ use armctl_estimation::{
 };
 use armctl_trajectory::JointSample;
 
-/// The input weight ε of the SISO cost (23).
+/// The input weight ε of the SISO cost (23). In a scenario file:
+/// `"b0_squared"`, `"zero"` or `{ constant = ε }`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum EpsilonPolicy {
     /// ε(k) = [b̂⁰(k−1)]²: the paper's Example 1 (so (24) is u = [...]/(2b̂⁰)).
+    #[cfg_attr(feature = "serde", serde(rename = "b0_squared"))]
     PaperBSquared,
     /// A constant ε ≥ 0.
     Constant(f64),
@@ -43,8 +50,13 @@ pub enum EpsilonPolicy {
     Zero,
 }
 
-/// How the velocity reference v*(k+1) is formed.
+/// How the velocity reference v*(k+1) is formed (`"nominal"`, `"literal"`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum VelocityReference {
     /// v*(k+1) = v_d(k+1) + c [y_d(k−1) − y(k−1)]/T (papers.md *use*).
     Nominal,
@@ -52,8 +64,14 @@ pub enum VelocityReference {
     Literal,
 }
 
-/// What to do when the law divides by zero (b̂⁰² + ε = 0).
+/// What to do when the law divides by zero (b̂⁰² + ε = 0): `"error"`,
+/// `"zero_command"`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum DegeneratePolicy {
     /// Return [`ControlError::DegenerateLaw`].
     Error,
@@ -535,6 +553,11 @@ impl Controller for SisoStc {
 /// tracks ten times worse than SISO (max hand error 0.51 m vs 0.045 m for
 /// the per-joint reading, 0.049 m for SISO).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(rename_all = "snake_case")
+)]
 pub enum BlockWeight {
     /// R = ‖B̂₀,g‖² I per group g, ‖·‖ the Frobenius norm of the group's
     /// diagonal B̂₀ (= √Σ b̂⁰ⱼ²); for a single joint it is the SISO

@@ -153,7 +153,7 @@ fn every_controller_steps_without_allocating() {
     ];
     let inner = ComputedTorque::new(model.clone(), t, &[100.0; 6], &[20.0; 6]).unwrap();
     controllers.push(Box::new(
-        VoltageAdapter::new(inner, motors, InverseMotorTerms::default(), 40.0).unwrap(),
+        TorqueToVoltage::new(inner, motors, InverseMotorTerms::default(), 40.0).unwrap(),
     ));
     for c in controllers.iter_mut() {
         let name = c.name().to_string();

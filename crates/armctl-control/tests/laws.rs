@@ -9,7 +9,7 @@
 
 use armctl_control::*;
 use armctl_dynamics::{self as dynamics, robots, Model};
-use armctl_trajectory::{CartesianSample, JointSample};
+use armctl_trajectory::{orientation_error, CartesianSample, JointSample};
 use nalgebra::{DVector, UnitQuaternion, Vector3};
 
 const Q6: [f64; 6] = [0.3, -0.6, 0.9, 0.4, -0.5, 0.7];
@@ -248,7 +248,7 @@ fn voltage_adapter_delivers_the_inner_torque_through_the_motor() {
         coulomb: (0.4, -0.43),
     };
     let mut c =
-        VoltageAdapter::new(inner, vec![motor; 6], InverseMotorTerms::default(), f64::INFINITY).unwrap();
+        TorqueToVoltage::new(inner, vec![motor; 6], InverseMotorTerms::default(), f64::INFINITY).unwrap();
     assert_eq!(c.output_kind(), Actuation::Voltage);
     let qd = [0.1, -0.2, 0.0, 0.3, 0.0, -0.1];
     let mut js = JointSample::zeros(6);
@@ -267,7 +267,7 @@ fn voltage_adapter_delivers_the_inner_torque_through_the_motor() {
             "joint {j}"
         );
     }
-    assert!(VoltageAdapter::new(
+    assert!(TorqueToVoltage::new(
         SisoStc::new(6, SisoStcConfig::guarded(0.016, 6)).unwrap(),
         vec![motor; 6],
         InverseMotorTerms::default(),
@@ -660,7 +660,7 @@ impl Controller for Recorder {
     }
 }
 
-/// `VoltageAdapter::applied` inverts the same motor map its step used (rotor
+/// `TorqueToVoltage::applied` inverts the same motor map its step used (rotor
 /// inertia with the reference q̈, friction as configured): an unsaturated
 /// voltage reports back exactly the commanded torque, for every choice of
 /// `InverseMotorTerms`; a clamped one the torque whose voltage is the limit.
@@ -693,7 +693,7 @@ fn voltage_adapter_reports_the_applied_torque_through_its_own_inverse() {
             tau: tau.clone(),
             told: vec![f64::NAN; 3],
         };
-        let mut c = VoltageAdapter::new(inner, vec![motor; 3], terms, f64::INFINITY).unwrap();
+        let mut c = TorqueToVoltage::new(inner, vec![motor; 3], terms, f64::INFINITY).unwrap();
         let mut v = [0.0; 3];
         c.step(&meas(&[0.0; 3], &qd), &r, &mut v).unwrap();
         c.applied(&v);
@@ -710,7 +710,7 @@ fn voltage_adapter_reports_the_applied_torque_through_its_own_inverse() {
             tau: vec![300.0, -300.0, 0.5],
             told: vec![f64::NAN; 3],
         };
-        let mut c = VoltageAdapter::new(inner, vec![motor; 3], terms, 10.0).unwrap();
+        let mut c = TorqueToVoltage::new(inner, vec![motor; 3], terms, 10.0).unwrap();
         c.step(&meas(&[0.0; 3], &qd), &r, &mut v).unwrap();
         assert_eq!(v[0].abs(), 10.0);
         assert_eq!(v[1].abs(), 10.0);

@@ -58,3 +58,4 @@ pub use rnea::{coriolis_times_qd, gravity, rnea, rnea_with_wrench};
 
 /// Built-in robots, each documented with its source.
 pub mod robots;
+pub mod units;

@@ -2,14 +2,39 @@
 //! reports need (whole run, halves, reference parts, repeats, settling,
 //! extra windows), plus the status and error of a failed run.
 
-use crate::build::{build, Built, Part};
+use crate::build::{Builder, Built, Part};
+use crate::error::{error_chain, ScenarioError};
 use crate::Loaded;
 use armctl_sim::log::{Layout, Log};
-use armctl_sim::metrics::Metrics;
-use armctl_sim::plant::Plant;
 use armctl_sim::runner::Observer;
-use armctl_sim::SimError;
+use armctl_sim::{Metrics, Plant, SimError};
 use serde::Serialize;
+use std::fmt;
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunStatus {
+    /// It ran to the end.
+    Ok,
+    /// The state became non-finite or ran away.
+    Diverged,
+    /// The controller returned an error.
+    ControllerFailed,
+    /// Anything else stopped it (the dynamics, the integrator).
+    Failed,
+}
+
+impl fmt::Display for RunStatus {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            RunStatus::Ok => "ok",
+            RunStatus::Diverged => "diverged",
+            RunStatus::ControllerFailed => "controller_failed",
+            RunStatus::Failed => "failed",
+        })
+    }
+}
 
 /// Metrics of one labelled window.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -30,9 +55,9 @@ pub struct WindowMetrics {
 pub struct Summary {
     /// Scenario name.
     pub name: String,
-    /// `ok`, `diverged`, `controller_failed` or `failed`.
-    pub status: String,
-    /// The error of a failed run (time step and joint named).
+    /// How the run ended.
+    pub status: RunStatus,
+    /// The error of a failed run, down to its lowest cause (time step and joint named).
     pub error: Option<String>,
     /// Non-fatal findings (e.g. references outside joint limits).
     pub warnings: Vec<String>,
@@ -90,16 +115,32 @@ impl Outcome {
     }
 }
 
-/// Loads nothing, builds and runs `loaded`; a build error is returned as `Err`
-/// (nothing ran); a run failure is an `Ok` outcome with `status != "ok"`.
-pub fn run(loaded: &Loaded) -> Result<Outcome, SimError> {
-    run_observed(loaded, &mut armctl_sim::runner::NoObserver)
+/// Builds and runs `loaded` with the built-in controllers; a build error is
+/// returned as `Err` (nothing ran); a run failure is an `Ok` outcome whose
+/// status is not [`RunStatus::Ok`].
+pub fn run(loaded: &Loaded) -> Result<Outcome, ScenarioError> {
+    Builder::new().run(loaded)
 }
 
-/// [`run`] with an observer (e.g. a progress bar).
-pub fn run_observed<O: Observer>(loaded: &Loaded, observer: &mut O) -> Result<Outcome, SimError> {
-    let mut built = build(loaded)?;
-    Ok(run_built(&mut built, observer))
+/// [`run`] with an observer (e.g. a [`crate::RunProgress`]).
+pub fn run_observed<O: Observer>(loaded: &Loaded, observer: &mut O) -> Result<Outcome, ScenarioError> {
+    Builder::new().run_observed(loaded, observer)
+}
+
+impl Builder {
+    /// Builds and runs `loaded` ([`run`], with this builder's controllers).
+    pub fn run(&self, loaded: &Loaded) -> Result<Outcome, ScenarioError> {
+        self.run_observed(loaded, &mut armctl_sim::runner::NoObserver)
+    }
+    /// [`Builder::run`] with an observer.
+    pub fn run_observed<O: Observer>(
+        &self,
+        loaded: &Loaded,
+        observer: &mut O,
+    ) -> Result<Outcome, ScenarioError> {
+        let mut built = self.build(loaded)?;
+        Ok(run_built(&mut built, observer))
+    }
 }
 
 /// Runs an already built scenario.
@@ -199,10 +240,10 @@ fn summarise(built: &Built, log: &Log, error: Option<&SimError>) -> Summary {
         }
     });
     let status = match error {
-        None => "ok",
-        Some(SimError::Diverged { .. }) => "diverged",
-        Some(SimError::Control { .. }) => "controller_failed",
-        Some(_) => "failed",
+        None => RunStatus::Ok,
+        Some(SimError::Diverged { .. }) => RunStatus::Diverged,
+        Some(SimError::Control { .. }) => RunStatus::ControllerFailed,
+        Some(_) => RunStatus::Failed,
     };
     let final_parameters = if log.is_empty() {
         Vec::new()
@@ -216,8 +257,8 @@ fn summarise(built: &Built, log: &Log, error: Option<&SimError>) -> Summary {
     };
     Summary {
         name: built.name.clone(),
-        status: status.to_string(),
-        error: error.map(|e| e.to_string()),
+        status,
+        error: error.map(|e| error_chain(e)),
         warnings: built.warnings.clone(),
         robot: built.true_model.name().to_string(),
         controller: log.controller.clone(),

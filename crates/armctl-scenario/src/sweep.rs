@@ -15,8 +15,9 @@
 //! or lists files: `scenarios = ["a.toml", "b.toml"]`. Any other TOML file
 //! given to a sweep is a single scenario.
 
-use crate::{load_with_overrides, run, Summary};
-use armctl_sim::SimError;
+use crate::error::{OverrideProblem, ScenarioError};
+use crate::load::syntax;
+use crate::{load_with_overrides, Builder, Override, Summary};
 use rayon::prelude::*;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -30,7 +31,7 @@ pub struct Job {
     /// Scenario file.
     pub path: PathBuf,
     /// Dotted-key overrides applied before validation.
-    pub overrides: Vec<(String, toml::Value)>,
+    pub overrides: Vec<Override>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -54,27 +55,13 @@ struct Case {
     set: BTreeMap<String, toml::Value>,
 }
 
-/// Parses `key=value` (the value in TOML syntax; a bare word is a string).
-pub fn parse_override(s: &str) -> Result<(String, toml::Value), SimError> {
-    let (k, v) = s
-        .split_once('=')
-        .ok_or_else(|| SimError::Scenario(format!("override `{s}` is not `key=value`")))?;
-    let k = k.trim().to_string();
-    let v = v.trim();
-    let value = match toml::from_str::<toml::Table>(&format!("x = {v}")) {
-        Ok(mut t) => t.remove("x").expect("parsed key"),
-        Err(_) => toml::Value::String(v.to_string()),
-    };
-    Ok((k, value))
-}
-
 fn stem(p: &Path) -> String {
     p.file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default()
 }
 
-fn label(base: &str, ov: &[(String, toml::Value)]) -> String {
+fn label(base: &str, ov: &[Override]) -> String {
     if ov.is_empty() {
         return base.to_string();
     }
@@ -83,14 +70,15 @@ fn label(base: &str, ov: &[(String, toml::Value)]) -> String {
 }
 
 /// The jobs for the files given to a sweep (scenarios or sweep files).
-pub fn jobs_from_files(files: &[PathBuf]) -> Result<Vec<Job>, SimError> {
+pub fn jobs_from_files(files: &[PathBuf]) -> Result<Vec<Job>, ScenarioError> {
     let mut jobs = Vec::new();
     for f in files {
         let origin = f.display().to_string();
-        let text = std::fs::read_to_string(f)
-            .map_err(|e| SimError::Scenario(format!("{origin}: cannot read: {e}")))?;
-        let table: toml::Table = toml::from_str(&text)
-            .map_err(|e| SimError::Scenario(format!("{origin}: {}", e.message().trim())))?;
+        let text = std::fs::read_to_string(f).map_err(|source| ScenarioError::Read {
+            path: f.clone(),
+            source,
+        })?;
+        let table: toml::Table = toml::from_str(&text).map_err(|e| syntax(&origin, Some(&text), e))?;
         let is_sweep = ["base", "grid", "cases", "scenarios"]
             .iter()
             .any(|k| table.contains_key(*k));
@@ -102,16 +90,7 @@ pub fn jobs_from_files(files: &[PathBuf]) -> Result<Vec<Job>, SimError> {
             });
             continue;
         }
-        let spec: SweepFile = toml::from_str(&text).map_err(|e| {
-            let at = e
-                .span()
-                .map(|s| {
-                    let (l, c) = crate::line_col(&text, s.start);
-                    format!(":{l}:{c}")
-                })
-                .unwrap_or_default();
-            SimError::Scenario(format!("{origin}{at}: {}", e.message().trim()))
-        })?;
+        let spec: SweepFile = toml::from_str(&text).map_err(|e| syntax(&origin, Some(&text), e))?;
         let dir = f.parent().map(Path::to_path_buf).unwrap_or_default();
         for s in spec.scenarios.iter().flatten() {
             let p = dir.join(s);
@@ -122,17 +101,19 @@ pub fn jobs_from_files(files: &[PathBuf]) -> Result<Vec<Job>, SimError> {
             });
         }
         if spec.grid.is_some() || spec.cases.is_some() {
-            let base = spec.base.as_ref().ok_or_else(|| {
-                SimError::Scenario(format!("{origin}: `grid` and `cases` need a `base` scenario"))
+            let base = spec.base.as_ref().ok_or_else(|| ScenarioError::Override {
+                origin: origin.clone(),
+                problem: OverrideProblem::NoBase,
             })?;
             let path = dir.join(base);
             let name = stem(&path);
-            let mut combos: Vec<Vec<(String, toml::Value)>> = vec![Vec::new()];
+            let mut combos: Vec<Vec<Override>> = vec![Vec::new()];
             for (k, values) in spec.grid.iter().flatten() {
                 if values.is_empty() {
-                    return Err(SimError::Scenario(format!(
-                        "{origin}: grid key `{k}` has no values"
-                    )));
+                    return Err(ScenarioError::Override {
+                        origin: origin.clone(),
+                        problem: OverrideProblem::EmptyGrid(k.clone()),
+                    });
                 }
                 combos = combos
                     .into_iter()
@@ -155,8 +136,7 @@ pub fn jobs_from_files(files: &[PathBuf]) -> Result<Vec<Job>, SimError> {
                 }
             }
             for case in spec.cases.iter().flatten() {
-                let ov: Vec<(String, toml::Value)> =
-                    case.set.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
+                let ov: Vec<Override> = case.set.iter().map(|(k, v)| (k.clone(), v.clone())).collect();
                 jobs.push(Job {
                     label: format!("{name} {}", case.name),
                     path: path.clone(),
@@ -176,30 +156,32 @@ pub fn jobs_from_files(files: &[PathBuf]) -> Result<Vec<Job>, SimError> {
 }
 
 /// Result of one job.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct SweepRow {
     /// The job.
     pub job: Job,
-    /// Its summary, or why it could not be built.
-    pub result: Result<Summary, String>,
+    /// Its summary, or why it could not be loaded or built.
+    pub result: Result<Summary, ScenarioError>,
 }
 
-/// Runs the jobs in parallel; `progress(done, total)` is called as they finish.
-pub fn run_jobs(jobs: &[Job], progress: &(dyn Fn(usize, usize) + Sync)) -> Vec<SweepRow> {
-    let done = std::sync::atomic::AtomicUsize::new(0);
-    let total = jobs.len();
+/// Runs the jobs in parallel with `builder`'s controllers; `progress`
+/// (when given) counts them as they finish.
+pub fn run_jobs(builder: &Builder, jobs: &[Job], progress: Option<&crate::ProgressBar>) -> Vec<SweepRow> {
     jobs.par_iter()
         .map(|job| {
+            if let Some(p) = progress {
+                p.start(&job.label);
+            }
             let result = load_with_overrides(&job.path, &job.overrides)
-                .and_then(|l| run(&l))
+                .and_then(|l| builder.run(&l))
                 .map(|o| {
                     let mut s = o.summary;
                     s.name = job.label.clone();
                     s
-                })
-                .map_err(|e| e.to_string());
-            let k = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
-            progress(k, total);
+                });
+            if let Some(p) = progress {
+                p.finish(&job.label, matches!(&result, Ok(s) if s.error.is_none()));
+            }
             SweepRow {
                 job: job.clone(),
                 result,
@@ -252,7 +234,7 @@ pub fn table_csv(rows: &[SweepRow]) -> String {
             Err(e) => out.push_str(&format!(
                 "{},invalid,{},0,,,,,,,,,,\n",
                 csv_field(&r.job.label),
-                csv_field(e)
+                csv_field(&crate::error_chain(e))
             )),
         }
     }

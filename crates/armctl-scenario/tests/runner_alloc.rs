@@ -64,8 +64,8 @@ preset = "koivo_guo"
 kind = "koivo_guo_siso"
 period_s = 0.01
 [reference]
-path = "koivo_guo_line"
-hold_as_long_as_move = true
+kind = "koivo_guo_line"
+hold = "as_long_as_move"
 "#,
     ),
     (
@@ -74,9 +74,7 @@ hold_as_long_as_move = true
 [robot]
 model = "stanford"
 [plant]
-integrator = "rk45"
-rtol = 1e-6
-atol = 1e-8
+integrator = { rk45 = { rtol = 1e-06, atol = 1e-08 } }
 [plant.drive]
 kind = "dc_motor"
 motors = "stanford"
@@ -85,7 +83,7 @@ kind = "koivo_guo_mimo"
 period_s = 0.01
 delay_samples = 1
 [reference]
-path = "koivo_guo_circle"
+kind = "koivo_guo_circle"
 "#,
     ),
     (
@@ -100,11 +98,12 @@ motors = "puma560"
 [controller]
 kind = "computed_torque"
 period_s = 0.01
-[controller.pd]
 kp = 400.0
 kv = 40.0
+
 [reference]
-path = "li_han_curve17"
+kind = "li_han_curve17"
+origin_m = [0.0, 0.0, 0.6718]   # curve (17) in a frame at the PUMA shoulder (docs/reproduce.md)
 provide = "joint"
 [sim]
 duration_s = 0.5
@@ -121,11 +120,11 @@ dt_s = 0.001
 [controller]
 kind = "li_han"
 period_s = 0.005
-[controller.li_han]
-gain = "nonlinear"
+gain = { nonlinear = { k = 300.0, c = 0.07 } }
 joint_damping = [20.0, 20.0, 10.0]
+
 [reference]
-path = "li_han_smooth_curve"
+kind = "li_han_smooth_curve"
 [sim]
 duration_s = 0.5
 "#,
@@ -144,11 +143,11 @@ encoder_counts_per_rev = 4096
 kind = "pd_gravity"
 period_s = 0.005
 adapter = "torque_to_voltage"
-[controller.pd]
 kp = [100, 100, 100, 10, 10, 10]
 kv = [10, 10, 10, 1, 1, 1]
+
 [reference]
-path = "joint_quintic"
+kind = "joint_quintic"
 q_target = [0.2, -0.2, 0.2, 0.1, 0.1, 0.1]
 duration_s = 0.3
 "#,

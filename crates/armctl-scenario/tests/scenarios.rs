@@ -3,7 +3,7 @@
 //! twice gives a byte-identical log; a diverging run names the time step
 //! and joint and keeps its partial log.
 
-use armctl_scenario::{self as scenario, build, load_str, load_with_overrides};
+use armctl_scenario::{self as scenario, build, error_chain, load_str, load_with_overrides, RunStatus};
 use std::path::{Path, PathBuf};
 
 fn examples_dir() -> PathBuf {
@@ -32,19 +32,20 @@ fn every_shipped_example_builds_and_runs_briefly() {
             let jobs = scenario::sweep::jobs_from_files(std::slice::from_ref(&f)).unwrap();
             assert!(!jobs.is_empty(), "{}", f.display());
             for j in jobs {
-                let l =
-                    load_with_overrides(&j.path, &j.overrides).unwrap_or_else(|e| panic!("{}: {e}", j.label));
-                build(&l).unwrap_or_else(|e| panic!("{}: {e}", j.label));
+                let l = load_with_overrides(&j.path, &j.overrides)
+                    .unwrap_or_else(|e| panic!("{}: {}", j.label, error_chain(&e)));
+                build(&l).unwrap_or_else(|e| panic!("{}: {}", j.label, error_chain(&e)));
             }
             continue;
         }
-        let loaded = load_with_overrides(&f, &short).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
-        let out = scenario::run(&loaded).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        let loaded = load_with_overrides(&f, &short)
+            .unwrap_or_else(|e| panic!("{}: {}", f.display(), error_chain(&e)));
+        let out = scenario::run(&loaded).unwrap_or_else(|e| panic!("{}: {}", f.display(), error_chain(&e)));
         let literal = f.to_string_lossy().contains("literal");
         // the paper-literal STC stops at its 0/0 by design (controller_failed); all else runs
         assert!(out.is_ok() || literal, "{}: {:?}", f.display(), out.summary.error);
         if literal {
-            assert_eq!(out.summary.status, "controller_failed", "{}", f.display());
+            assert_eq!(out.summary.status, RunStatus::ControllerFailed, "{}", f.display());
         }
     }
 }
@@ -63,22 +64,22 @@ velocity_sigma_revolute_rad_s = 0.002
 [controller]
 kind = "pd_gravity"
 period_s = 0.01
-[controller.pd]
 kp = [200, 200, 200, 20, 20, 20]
 kv = [20, 20, 20, 2, 2, 2]
+
 [reference]
-path = "joint_quintic"
+kind = "joint_quintic"
 q_start = [0, 0, 0, 0, 0, 0]
 q_target = [0.3, -0.4, 0.5, 0.2, 0.3, -0.2]
 duration_s = 0.5
-hold_s = 0.2
+hold = 0.2
 "#;
 
 fn err_of(text: &str) -> String {
     match load_str(text, "t.toml", Path::new(".")) {
-        Err(e) => e.to_string(),
+        Err(e) => error_chain(&e),
         Ok(l) => match build(&l) {
-            Err(e) => e.to_string(),
+            Err(e) => error_chain(&e),
             Ok(_) => panic!("accepted:\n{text}"),
         },
     }
@@ -90,7 +91,7 @@ fn bad_input_is_rejected_before_the_run() {
         (
             "kind = \"pd_gravity\"",
             "kind = \"pid\"",
-            "unknown controller `pid`",
+            "unknown controller kind `pid`",
         ),
         ("model = \"puma560\"", "model = \"puma9000\"", "unknown robot"),
         (
@@ -101,20 +102,29 @@ fn bad_input_is_rejected_before_the_run() {
         (
             "position_sigma_revolute_rad = 0.001",
             "position_sigma_revolute_rad = -0.001",
-            "position_sigma_revolute_rad",
+            "invalid setting `plant.sensors`: invalid setting `sensors of joint 0",
         ),
         (
             "kp = [200, 200, 200, 20, 20, 20]",
             "kp = [200, nan, 200, 20, 20, 20]",
-            "controller.pd.kp[1]",
+            "kp[1]",
         ),
         (
             "kp = [200, 200, 200, 20, 20, 20]",
             "kp = [200, 200]",
             "has 2 entries",
         ),
-        ("duration_s = 0.5", "duration_s = 0.5\nspeed = 3", "t.toml:23:1"),
-        ("hold_s = 0.2", "hold_s = \"long\"", "t.toml:23:10"),
+        (
+            "duration_s = 0.5",
+            "duration_s = 0.5\nspeed = 3",
+            "t.toml:23:1: unexpected keys in table: speed",
+        ),
+        ("hold = 0.2", "hold = \"long\"", "t.toml:23:8:"),
+        (
+            "kind = \"joint_quintic\"",
+            "kind = \"joint_quintc\"",
+            "t.toml:19:8: unknown variant",
+        ),
     ];
     for (from, to, expect) in cases {
         assert!(PD.contains(from), "{from}");
@@ -128,7 +138,7 @@ fn bad_input_is_rejected_before_the_run() {
     let stc = PD
         .replace("kind = \"pd_gravity\"", "kind = \"koivo_guo_siso\"")
         .replace(
-            "[controller.pd]\nkp = [200, 200, 200, 20, 20, 20]\nkv = [20, 20, 20, 2, 2, 2]",
+            "kp = [200, 200, 200, 20, 20, 20]\nkv = [20, 20, 20, 2, 2, 2]\n",
             "",
         );
     let e = err_of(&stc);
@@ -136,9 +146,28 @@ fn bad_input_is_rejected_before_the_run() {
     // … and with the adapter (and motors to emulate) it builds
     let adapted = stc.replace(
         "period_s = 0.01",
-        "period_s = 0.01\nadapter = \"voltage_to_torque\"",
+        "period_s = 0.01\nadapter = { voltage_to_torque = \"plant_motors\" }",
     );
     build(&load_str(&adapted, "t.toml", Path::new(".")).unwrap()).unwrap();
+}
+
+#[test]
+fn a_constructors_error_is_the_source_of_the_scenario_error() {
+    let e = build(
+        &load_str(
+            &PD.replace("kv = [20, 20, 20, 2, 2, 2]", "kv = -1.0"),
+            "t.toml",
+            Path::new("."),
+        )
+        .unwrap(),
+    )
+    .unwrap_err();
+    // the scenario names the table, the controller its gain: the chain has both
+    assert!(e.to_string().contains("`controller`"), "{e}");
+    let cause = std::error::Error::source(&e).expect("a source");
+    let lowest = std::iter::successors(Some(cause), |c| c.source()).last().unwrap();
+    assert!(lowest.to_string().contains("kv[0]"), "lowest cause: {lowest}");
+    assert!(lowest.downcast_ref::<armctl_control::ControlError>().is_some());
 }
 
 #[test]
@@ -173,10 +202,10 @@ fn divergence_names_step_and_joint_and_keeps_partial_log() {
     let text = PD
         .replace("kp = [200, 200, 200, 20, 20, 20]", "kp = 1e6")
         .replace("kv = [20, 20, 20, 2, 2, 2]", "kv = 1e5")
-        .replace("hold_s = 0.2", "hold_s = 5.0");
+        .replace("hold = 0.2", "hold = 5.0");
     let l = load_str(&text, "div.toml", Path::new(".")).unwrap();
     let out = scenario::run(&l).unwrap();
-    assert_eq!(out.summary.status, "diverged", "{:?}", out.summary.error);
+    assert_eq!(out.summary.status, RunStatus::Diverged, "{:?}", out.summary.error);
     let e = out.summary.error.unwrap();
     assert!(e.contains("plant step") && e.contains("joint"), "{e}");
     assert!(

@@ -5,11 +5,8 @@
 //!
 //! Runs once, before the simulation (it allocates).
 
-use crate::reference::SharedJoint;
 use armctl_dynamics::{self as dynamics, Data, Model, ReferenceFrame};
-use armctl_trajectory::CartesianTrajectory;
 use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
-use std::sync::Arc;
 
 const LAMBDA: f64 = 1e-4;
 const TOL: f64 = 1e-11;
@@ -161,50 +158,4 @@ fn wrap_revolute(model: &Model, q: &mut [f64]) {
             q[i] -= TAU * ((q[i] + PI) / TAU).floor();
         }
     }
-}
-
-/// Converts a hand path into a joint reference sampled every `period` s,
-/// starting the IK at `seed`, with `armctl_trajectory::convert::cartesian_to_joint`
-/// (warm-started DLS per sample, q̇ = J⁺ẋ, q̈ = J⁺(ẍ − J̇q̇), quintic Hermite
-/// between samples): full pose for arms with ≥ 6 joints when the path has
-/// an orientation, position only otherwise. Joint-limit excursions and IK
-/// misses of its report come back as warnings (nothing is clamped).
-pub fn joint_reference_with_warnings(
-    model: &Model,
-    hand: Arc<dyn CartesianTrajectory + Send + Sync>,
-    period: f64,
-    seed: &[f64],
-) -> Result<(SharedJoint, Vec<String>), String> {
-    use armctl_trajectory::convert::{cartesian_to_joint, ConversionOptions, OrientationMode};
-    let n = model.nv();
-    if seed.len() != n {
-        return Err(format!(
-            "IK seed has {} entries, the robot has {n} joints",
-            seed.len()
-        ));
-    }
-    let mut options = ConversionOptions::new(period);
-    if n < 6 {
-        options.orientation = OrientationMode::PositionOnly;
-    }
-    let path =
-        cartesian_to_joint(model, model.tip(), hand.as_ref(), seed, &options).map_err(|e| e.to_string())?;
-    let mut warnings = Vec::new();
-    for v in &path.report.limit_violations {
-        warnings.push(format!(
-            "joint {} `{}`: the IK reference leaves its limits [{:.4}, {:.4}] from t = {:.3} s ({} samples, worst {:.4} at t = {:.3} s); \
-             the plant does not enforce joint limits",
-            v.joint, v.name, v.lower, v.upper, v.first_time, v.samples, v.worst_value, v.worst_time
-        ));
-    }
-    if let Some(f) = path.report.ik_failures.first() {
-        warnings.push(format!(
-            "IK missed its tolerance at {} samples (first at t = {:.3} s: residual {:.2e} m, {:.2e} rad)",
-            path.report.ik_failures.len(),
-            f.time,
-            f.position_residual,
-            f.orientation_residual
-        ));
-    }
-    Ok((SharedJoint(Arc::new(path.trajectory)), warnings))
 }

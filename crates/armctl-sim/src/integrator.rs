@@ -39,22 +39,46 @@ impl fmt::Display for StepFailure {
     }
 }
 
-/// Integration method of a plant.
+/// Integration method of a plant. In a scenario file: `"rk4"`,
+/// `"semi_implicit_euler"` or `{ rk45 = { rtol = 1e-8, atol = 1e-10 } }`
+/// (`h_min` 1e-12 s unless given).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Deserialize),
+    serde(rename_all = "snake_case", deny_unknown_fields)
+)]
 pub enum Integrator {
     /// Classical fourth-order Runge–Kutta, one step of `dt` (four evaluations).
     Rk4,
     /// Semi-implicit Euler: `v⁺ = v + h a(q, v)`, `q⁺ = q + h v⁺` (one evaluation, symplectic).
     SemiImplicitEuler,
     /// Dormand–Prince 5(4) with FSAL and error control over each `dt` interval.
+    #[cfg_attr(feature = "serde", serde(rename = "rk45"))]
     DormandPrince {
         /// Relative tolerance.
+        #[cfg_attr(feature = "serde", serde(default = "default_rtol"))]
         rtol: f64,
         /// Absolute tolerance.
+        #[cfg_attr(feature = "serde", serde(default = "default_atol"))]
         atol: f64,
         /// Smallest step allowed before failing (s).
+        #[cfg_attr(feature = "serde", serde(default = "default_h_min"))]
         h_min: f64,
     },
+}
+
+#[cfg(feature = "serde")]
+fn default_rtol() -> f64 {
+    1e-8
+}
+#[cfg(feature = "serde")]
+fn default_atol() -> f64 {
+    1e-10
+}
+#[cfg(feature = "serde")]
+fn default_h_min() -> f64 {
+    1e-12
 }
 
 impl Integrator {

@@ -12,7 +12,6 @@
 // Index loops over joints read like the equations they implement.
 #![allow(clippy::needless_range_loop)]
 
-pub mod adapter;
 pub mod drive;
 pub mod error;
 pub mod ik;
@@ -24,9 +23,8 @@ pub mod plant;
 pub mod reference;
 pub mod rng;
 pub mod runner;
-pub mod units;
 
-pub use drive::{DcMotor, JointDrive, ReflectedMotor};
+pub use drive::JointDrive;
 pub use error::SimError;
 pub use integrator::Integrator;
 pub use log::Log;

@@ -82,7 +82,7 @@ impl SensorModel {
             .iter()
             .map(|j| match j.joint_type {
                 JointType::Revolute { .. } => 0.005,
-                JointType::Prismatic { .. } => crate::units::inches(0.05),
+                JointType::Prismatic { .. } => armctl_dynamics::units::inches(0.05),
             })
             .collect();
         SensorModel {

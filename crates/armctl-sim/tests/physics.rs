@@ -4,8 +4,9 @@
 //! its closed-form first-order response.
 
 use armctl_control::Actuation;
+use armctl_control::MotorParameters as DcMotor;
 use armctl_dynamics::{robots, Inertia, JointLimits, JointType, ModelBuilder};
-use armctl_sim::drive::{DcMotor, JointDrive};
+use armctl_sim::drive::JointDrive;
 use armctl_sim::{Integrator, Plant, RigidBodyPlant, SensorModel};
 use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
 

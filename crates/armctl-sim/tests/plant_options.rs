@@ -7,8 +7,9 @@ use armctl_control::{Actuation, ControlError, Controller, Measurement, Reference
 use armctl_dynamics::{crba, gravity, robots};
 use armctl_sim::drive::JointDrive;
 use armctl_sim::perturb::scale_masses;
-use armctl_sim::reference::{JointSetpoint, TrajectoryReference};
+use armctl_sim::reference::TrajectoryReference;
 use armctl_sim::{Integrator, Plant, RigidBodyPlant, RunConfig, Runner, SensorModel};
+use armctl_trajectory::JointSetpoint;
 
 #[test]
 fn mass_scale_scales_inertia_and_gravity() {
@@ -71,7 +72,7 @@ fn delay_applies_the_previous_command() {
     for delay in [0u32, 1] {
         let mut cfg = RunConfig::new(0.0025, 0.05);
         cfg.delay_samples = delay;
-        let reference = TrajectoryReference::joint(JointSetpoint { q: vec![0.0, 0.0] });
+        let reference = TrajectoryReference::joint(JointSetpoint::new(vec![0.0, 0.0]).unwrap());
         let mut r = Runner::new(one_joint(), Counter { k: 0.0 }, reference, cfg).unwrap();
         let log = r.run().unwrap();
         let l = log.layout;

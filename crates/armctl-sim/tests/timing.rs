@@ -5,9 +5,10 @@
 
 use armctl_control::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
 use armctl_dynamics::robots;
-use armctl_sim::reference::{JointSetpoint, TrajectoryReference};
+use armctl_sim::reference::TrajectoryReference;
 use armctl_sim::runner::Observer;
 use armctl_sim::{Plant, RigidBodyPlant, RunConfig, Runner};
+use armctl_trajectory::JointSetpoint;
 use proptest::prelude::*;
 
 struct Zero(f64);
@@ -49,7 +50,7 @@ proptest! {
         let period = ratio * dt;
         let model = robots::planar_2r(1.0, 1.0, 1.0, 1.0);
         let plant = RigidBodyPlant::torque_driven(model).unwrap();
-        let reference = TrajectoryReference::joint(JointSetpoint { q: vec![0.0, 0.0] });
+        let reference = TrajectoryReference::joint(JointSetpoint::new(vec![0.0, 0.0]).unwrap());
         let mut r = Runner::new(plant, Zero(period), reference, RunConfig::new(dt, duration)).unwrap();
         let plan = r.step_plan();
         prop_assert!(plan.remainder >= 0.0 && plan.remainder < dt);

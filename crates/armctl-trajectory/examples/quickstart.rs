@@ -3,7 +3,7 @@
 //! `cargo run -p armctl-trajectory --example quickstart`
 
 use armctl_dynamics::robots;
-use armctl_trajectory::units::{inches3, to_inches};
+use armctl_dynamics::units::{inches3, to_inches};
 use armctl_trajectory::{
     paper, CartesianTrajectory, IkOptions, IkSolver, IkTarget, LinePath, TimeLaw, TrajectoryError,
 };

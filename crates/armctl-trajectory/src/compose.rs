@@ -1,9 +1,12 @@
-//! Composition of Cartesian paths: holding still, running a path backwards,
-//! and sequences (move, hold, come back, repeat). Koivo–Guo runs are the
-//! move followed by a hold for as long as the move took.
+//! Composition of paths. Cartesian: holding still, running a path
+//! backwards, time scaling, and sequences (move, hold, come back, repeat);
+//! Koivo–Guo runs are the move followed by a hold for as long as the move
+//! took. Joint space: a set-point, a hold after a profile. Both traits are
+//! implemented for `Arc`, `Box` and `&` of any implementor, so shared and
+//! boxed paths compose like owned ones.
 
-use crate::error::{positive, TrajectoryError};
-use crate::sample::{CartesianSample, CartesianTrajectory};
+use crate::error::{finite, positive, TrajectoryError};
+use crate::sample::{CartesianSample, CartesianTrajectory, JointSample, JointTrajectory};
 use std::fmt;
 use std::sync::Arc;
 
@@ -266,5 +269,151 @@ impl<T: CartesianTrajectory + ?Sized> CartesianTrajectory for &T {
     }
     fn sample(&self, t: f64) -> CartesianSample {
         (**self).sample(t)
+    }
+}
+
+impl<T: JointTrajectory + ?Sized> JointTrajectory for Arc<T> {
+    fn dof(&self) -> usize {
+        (**self).dof()
+    }
+    fn duration(&self) -> f64 {
+        (**self).duration()
+    }
+    fn sample_into(&self, t: f64, out: &mut JointSample) {
+        (**self).sample_into(t, out)
+    }
+}
+
+impl<T: JointTrajectory + ?Sized> JointTrajectory for Box<T> {
+    fn dof(&self) -> usize {
+        (**self).dof()
+    }
+    fn duration(&self) -> f64 {
+        (**self).duration()
+    }
+    fn sample_into(&self, t: f64, out: &mut JointSample) {
+        (**self).sample_into(t, out)
+    }
+}
+
+impl<T: JointTrajectory + ?Sized> JointTrajectory for &T {
+    fn dof(&self) -> usize {
+        (**self).dof()
+    }
+    fn duration(&self) -> f64 {
+        (**self).duration()
+    }
+    fn sample_into(&self, t: f64, out: &mut JointSample) {
+        (**self).sample_into(t, out)
+    }
+}
+
+/// A Cartesian path run `scale` times slower (`scale` < 1: faster):
+/// `p_s(t) = p(t/scale)`, velocities ÷ scale, accelerations ÷ scale².
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeScaled<P> {
+    inner: P,
+    scale: f64,
+}
+
+impl<P: CartesianTrajectory> TimeScaled<P> {
+    /// `inner` stretched in time by `scale` > 0.
+    pub fn new(inner: P, scale: f64) -> Result<Self, TrajectoryError> {
+        positive("time scale", scale)?;
+        Ok(TimeScaled { inner, scale })
+    }
+}
+
+impl<P: CartesianTrajectory> CartesianTrajectory for TimeScaled<P> {
+    fn duration(&self) -> f64 {
+        self.inner.duration() * self.scale
+    }
+    fn sample(&self, t: f64) -> CartesianSample {
+        let mut s = self.inner.sample(t / self.scale);
+        let k = 1.0 / self.scale;
+        s.velocity *= k;
+        s.acceleration *= k * k;
+        s.angular_velocity *= k;
+        s.angular_acceleration *= k * k;
+        s
+    }
+}
+
+/// Peak hand speed of a path, sampled at 2000 points over its duration (m/s).
+pub fn peak_speed(p: &dyn CartesianTrajectory) -> f64 {
+    let d = p.duration();
+    (0..=2000)
+        .map(|k| p.sample(d * k as f64 / 2000.0).velocity.norm())
+        .fold(0.0, f64::max)
+}
+
+/// A constant joint set-point (regulation), at rest; its duration is 0.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointSetpoint {
+    q: Vec<f64>,
+}
+
+impl JointSetpoint {
+    /// The set-point `q` (finite).
+    pub fn new(q: Vec<f64>) -> Result<Self, TrajectoryError> {
+        for &x in &q {
+            finite("set-point", x)?;
+        }
+        Ok(JointSetpoint { q })
+    }
+    /// The target positions.
+    pub fn target(&self) -> &[f64] {
+        &self.q
+    }
+}
+
+impl JointTrajectory for JointSetpoint {
+    fn dof(&self) -> usize {
+        self.q.len()
+    }
+    fn duration(&self) -> f64 {
+        0.0
+    }
+    fn sample_into(&self, _t: f64, out: &mut JointSample) {
+        for (i, &v) in self.q.iter().enumerate() {
+            out.q[i] = v;
+            out.qd[i] = 0.0;
+            out.qdd[i] = 0.0;
+        }
+    }
+}
+
+/// A joint trajectory followed by a hold of its end for `hold_time` s: the
+/// joint counterpart of [`Hold`] (every joint trajectory holds its end
+/// after its duration; this one reports the longer duration).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HoldJoint<J> {
+    inner: J,
+    hold_time: f64,
+}
+
+impl<J: JointTrajectory> HoldJoint<J> {
+    /// `inner`, then `hold_time` ≥ 0 s at rest at its end.
+    pub fn new(inner: J, hold_time: f64) -> Result<Self, TrajectoryError> {
+        finite("hold time", hold_time)?;
+        if hold_time < 0.0 {
+            return Err(TrajectoryError::NotPositive {
+                what: "hold time",
+                value: hold_time,
+            });
+        }
+        Ok(HoldJoint { inner, hold_time })
+    }
+}
+
+impl<J: JointTrajectory> JointTrajectory for HoldJoint<J> {
+    fn dof(&self) -> usize {
+        self.inner.dof()
+    }
+    fn duration(&self) -> f64 {
+        self.inner.duration() + self.hold_time
+    }
+    fn sample_into(&self, t: f64, out: &mut JointSample) {
+        self.inner.sample_into(t, out)
     }
 }

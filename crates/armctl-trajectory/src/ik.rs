@@ -17,8 +17,9 @@
 //! fails (the error carries a copy of the closest configuration).
 
 use crate::error::{IkError, IkErrorKind, TrajectoryError};
+use crate::orientation::orientation_error;
 use armctl_dynamics::{frame_pose_jacobian, frame_position_jacobian, FrameId, Model};
-use nalgebra::{DVector, Isometry3, Matrix6, Matrix6xX, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{DVector, Isometry3, Matrix6, Matrix6xX, Vector3, Vector6};
 
 /// An undamped step up to this multiple of `max_step` is taken (scaled down
 /// to `max_step`); a longer one gets the singular-value damping.
@@ -49,6 +50,23 @@ impl IkTarget {
             }
         }
     }
+}
+
+/// The mid-range configuration: the middle of each joint's finite limits,
+/// 0 where a joint is unlimited (the scenarios' default IK seed).
+pub fn mid_range(model: &Model) -> Vec<f64> {
+    model
+        .joints()
+        .iter()
+        .map(|j| {
+            let (lo, hi) = (j.limits.lower, j.limits.upper);
+            if lo.is_finite() && hi.is_finite() {
+                0.5 * (lo + hi)
+            } else {
+                0.0
+            }
+        })
+        .collect()
 }
 
 /// Solver settings.
@@ -341,7 +359,8 @@ impl IkSolver {
                 let (x, j) = frame_pose_jacobian(model, &mut self.data, q, self.frame)?;
                 self.jac.copy_from(j);
                 let ep = t.translation.vector - x.translation.vector;
-                let eo = orientation_error(&t.rotation, &x.rotation);
+                // the error the step reduces: target − current, i.e. −φ
+                let eo = -orientation_error(&x.rotation, &t.rotation);
                 e.fixed_rows_mut::<3>(0).copy_from(&ep);
                 e.fixed_rows_mut::<3>(3).copy_from(&eo);
                 (ep.norm(), eo.norm())
@@ -519,12 +538,6 @@ fn project(q: &mut DVector<f64>, lower: &DVector<f64>, upper: &DVector<f64>) {
             *x = *hi;
         }
     }
-}
-
-/// Rotation vector of R* R(q)ᵀ (world axes): the orientation error whose
-/// small-angle derivative is −J_ω.
-pub fn orientation_error(target: &UnitQuaternion<f64>, current: &UnitQuaternion<f64>) -> Vector3<f64> {
-    (target * current.inverse()).scaled_axis()
 }
 
 /// The k×k Gram matrix (J Jᵀ when n ≥ rows, else JᵀJ) of the first `rows`

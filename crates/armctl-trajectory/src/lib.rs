@@ -13,7 +13,6 @@
 //!   frame) and [`PumaIk`] (closed form, eight branches); [`cartesian_to_joint`]
 //!   turns a Cartesian path into a joint path with a [`ConversionReport`];
 //!   [`singularity`] gives Jacobian singular values along a path.
-//! * [`units`]: `inches`, `degrees`, `pounds` → SI, at the edges.
 //! * [`paper`]: the Koivo–Guo and Li–Han reference paths by name, with IK
 //!   seeds; frames and choices in `docs/trajectory.md`.
 //!
@@ -36,19 +35,20 @@ pub mod puma;
 pub mod sample;
 pub mod sampling;
 pub mod singularity;
-pub mod units;
 
 pub use circle::CircleArc;
-pub use compose::{Hold, Reversed, Sequence, SharedPath, Stationary};
+pub use compose::{
+    peak_speed, Hold, HoldJoint, JointSetpoint, Reversed, Sequence, SharedPath, Stationary, TimeScaled,
+};
 pub use convert::{
     cartesian_to_joint, ConversionOptions, ConversionReport, JointPath, LimitPolicy, OrientationMode,
 };
 pub use curve::ParametricCurve;
 pub use error::{IkError, IkErrorKind, TrajectoryError};
-pub use ik::{IkOptions, IkSolver, IkStats, IkTarget};
+pub use ik::{mid_range, IkOptions, IkSolver, IkStats, IkTarget};
 pub use joint::{QuinticJoint, QuinticSpline, TrapezoidalJoint};
 pub use line::LinePath;
-pub use orientation::{OrientationPath, Oriented};
+pub use orientation::{orientation_error, OrientationPath, Oriented};
 pub use polyline::{Polyline, SegmentTiming};
 pub use profile::{Progress, TimeLaw};
 pub use puma::{Elbow, PumaBranch, PumaIk, Shoulder, Wrist};

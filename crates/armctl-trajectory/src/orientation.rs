@@ -1,12 +1,25 @@
 //! Hand orientation: slerp between two orientations (or a rotation about a
 //! fixed world axis by any angle) under a time law, with the consistent
 //! angular velocity and acceleration; and [`Oriented`], which attaches such
-//! an orientation path to any position path (the Koivo–Guo 84° hand turn).
+//! an orientation path to any position path (the Koivo–Guo 84° hand turn);
+//! and [`orientation_error`], the one orientation error of the project (IK,
+//! conversions, the Cartesian controllers).
 
 use crate::error::{finite, finite3, TrajectoryError};
 use crate::profile::TimeLaw;
 use crate::sample::{CartesianSample, CartesianTrajectory};
 use nalgebra::{Unit, UnitQuaternion, Vector3};
+
+/// Orientation error φ = log(R R_dᵀ) of `current` R against `desired` R_d,
+/// as a rotation vector in world axes (axis · angle, angle ∈ [0, π]): the
+/// orientation part of ΔX = X − X_d. `d/dt ½‖φ‖² = φᵀ ω`, so −β J_ωᵀ φ is
+/// the gradient of the potential ½β‖φ‖² (the Li–Han (15) argument carries
+/// over to orientation), and an IK step that reduces the error follows −φ.
+///
+/// Computed as −log(R_d Rᵀ) (the same rotation vector, negated exactly).
+pub fn orientation_error(current: &UnitQuaternion<f64>, desired: &UnitQuaternion<f64>) -> Vector3<f64> {
+    -(desired * current.inverse()).scaled_axis()
+}
 
 /// R(t) = Rot(axis, θ s(t)) · R₀ with a fixed world axis: the slerp from R₀
 /// to R₁ when θ, axis come from R₁ R₀ᵀ. Then ω = axis θ ṡ and

@@ -22,7 +22,7 @@ use crate::line::LinePath;
 use crate::orientation::{OrientationPath, Oriented};
 use crate::polyline::{Polyline, SegmentTiming};
 use crate::profile::TimeLaw;
-use crate::units::{degrees, inches, inches3};
+use armctl_dynamics::units::{degrees, inches, inches3};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -262,7 +262,7 @@ mod tests {
         // Geometry and timing: peak = 2 L / T.
         let l = (koivo_guo_p2() - koivo_guo_p1()).norm();
         assert!((s.velocity.norm() - 2.0 * l / 0.6).abs() < 1e-9);
-        assert!((crate::units::to_inches(s.velocity.norm()) - 188.0).abs() < 1.0);
+        assert!((armctl_dynamics::units::to_inches(s.velocity.norm()) - 188.0).abs() < 1.0);
         let end = line.sample(0.6).orientation.unwrap();
         let start = koivo_guo_hand_start();
         assert!(((end * start.inverse()).angle() - degrees(84.0)).abs() < 1e-12);

@@ -7,8 +7,8 @@
 
 mod common;
 
+use armctl_dynamics::units::to_degrees;
 use armctl_dynamics::{forward_kinematics, frame_position, Model};
-use armctl_trajectory::units::to_degrees;
 use armctl_trajectory::{
     cartesian_to_joint, paper, CartesianTrajectory, ConversionOptions, JointPath, JointTrajectory,
     OrientationMode,

@@ -6,6 +6,7 @@ use super::Method;
 use crate::figures;
 use crate::model::{Ctx, Outcome, RunFailure};
 use crate::scenarios::{self, float, string, Run};
+use armctl_scenario::figures as plots;
 
 /// 10 σ of the Koivo–Guo measurement noise: 0.05 rad (revolute).
 pub const SETTLED_REVOLUTE_RAD: f64 = 10.0 * 0.005;
@@ -14,7 +15,7 @@ pub const SETTLED_PRISMATIC_M: f64 = 10.0 * 0.05 * 0.0254;
 
 /// The scenario of a task for a method, and the overrides that select the task.
 fn task_file(task: &str, method: Method) -> (&'static str, Vec<scenarios::Override>) {
-    let path = |p: &str| vec![string("reference.path", p)];
+    let path = |p: &str| vec![string("reference.kind", p)];
     match (task, method) {
         ("line", Method::Paper) => ("kg_line_siso.toml", vec![]),
         ("circle", Method::Paper) => ("kg_circle_siso.toml", vec![]),
@@ -54,7 +55,7 @@ pub fn convergence_failures(run: &Run) -> Vec<String> {
             why.push(format!(
                 "joint {}: final error {f:.4} {} > {limit:.4}",
                 j + 1,
-                scenarios::unit(&run.log, j)
+                plots::unit(&run.log, j)
             ));
         }
     }
@@ -122,20 +123,20 @@ fn tracking_figures(out: &mut Outcome, run: &Run, what: &str) {
     out.figures.push(figures::out(
         "joints_3_4",
         format!("{what}: joints 3 (prismatic, m) and 4 (rad), actual against nominal — the paper's Fig. 3"),
-        figures::joint_tracking(&format!("{what}: joints 3 and 4"), run, &[2, 3]),
+        plots::joint_tracking(&format!("{what}: joints 3 and 4"), &run.log, &[2, 3], "nominal"),
     ));
     let all: Vec<usize> = (0..run.log.layout.n).collect();
     out.figures.push(figures::out(
         "joints_all",
         format!("{what}: every joint, actual against nominal"),
-        figures::joint_tracking(&format!("{what}: all joints"), run, &all),
+        plots::joint_tracking(&format!("{what}: all joints"), &run.log, &all, "nominal"),
     ));
     out.figures.push(figures::out(
         "commands",
         format!("{what}: applied motor voltages (after the ±40 V limit)"),
-        figures::commands(&format!("{what}: commands"), run, "V"),
+        plots::applied_commands(&format!("{what}: commands"), &run.log, "V"),
     ));
-    if let Some(f) = figures::parameters(&format!("{what}: estimated parameters"), run) {
+    if let Some(f) = plots::parameters(&format!("{what}: estimated parameters"), &run.log) {
         out.figures.push(figures::out(
             "parameters",
             if run.log.parameter_names().iter().any(|n| n.contains('[')) {
@@ -343,14 +344,14 @@ pub fn payload(ctx: &Ctx) -> Result<Outcome, RunFailure> {
         ));
     }
     // Joint 4 (revolute) of every payload against the nominal.
-    let t = scenarios::times(&runs[0].1.log);
-    let (_, nominal) = scenarios::joint(&runs[0].1.log, 3);
+    let t = plots::times(&runs[0].1.log);
+    let (_, nominal) = plots::joint(&runs[0].1.log, 3);
     let mut panel = armctl_plot::Panel::new("q4 (rad)");
     for (lb, run) in &runs {
-        let (q, _) = scenarios::joint(&run.log, 3);
+        let (q, _) = plots::joint(&run.log, 3);
         panel = panel.series(armctl_plot::Series::new(
             format!("{lb} lb"),
-            scenarios::times(&run.log),
+            plots::times(&run.log),
             q,
         ));
     }
@@ -368,7 +369,7 @@ pub fn payload(ctx: &Ctx) -> Result<Outcome, RunFailure> {
 
 fn mimo(ctx: &Ctx, task: &str) -> Result<Outcome, RunFailure> {
     let ov = if task == "circle" {
-        vec![string("reference.path", "koivo_guo_circle")]
+        vec![string("reference.kind", "koivo_guo_circle")]
     } else {
         vec![]
     };
@@ -451,16 +452,15 @@ pub fn period_sweep(ctx: &Ctx) -> Result<Outcome, RunFailure> {
     );
     let mut panel = armctl_plot::Panel::new("q4 (rad)");
     for (t, run) in &runs {
-        let (q, _) = scenarios::joint(&run.log, 3);
+        let (q, _) = plots::joint(&run.log, 3);
         panel = panel.series(armctl_plot::Series::new(
             format!("T = {} ms", t * 1e3),
-            scenarios::times(&run.log),
+            plots::times(&run.log),
             q,
         ));
     }
-    let (_, nominal) = scenarios::joint(&runs[0].1.log, 3);
-    panel =
-        panel.series(armctl_plot::Series::new("nominal", scenarios::times(&runs[0].1.log), nominal).dashed());
+    let (_, nominal) = plots::joint(&runs[0].1.log, 3);
+    panel = panel.series(armctl_plot::Series::new("nominal", plots::times(&runs[0].1.log), nominal).dashed());
     out.figures.push(figures::out(
         "joint4_periods",
         "Joint 4 at sample periods 5, 10, 16 ms against the nominal (SISO STC, line)",

@@ -6,6 +6,7 @@ use super::Method;
 use crate::figures;
 use crate::model::{Ctx, Outcome, RunFailure};
 use crate::scenarios::{self, float, floats, integer, string, Override, Run};
+use armctl_scenario::figures as plots;
 use armctl_sim::log::Layout;
 
 /// Start transient excluded from the 3-DOF curve's max error (s).
@@ -77,19 +78,23 @@ fn hand_figures(out: &mut Outcome, run: &Run, what: &str, log_y: bool) {
     out.figures.push(figures::out(
         "hand_error",
         format!("{what}: hand position error ‖X − X_d‖ against time"),
-        figures::hand_errors(&format!("{what}: hand error"), &[(what.to_string(), run)], log_y),
+        plots::hand_errors(
+            &format!("{what}: hand error"),
+            &[(what.to_string(), &run.log)],
+            log_y,
+        ),
     ));
     out.figures.push(figures::out(
         "hand_path",
         format!("{what}: hand position x, y, z against the reference"),
-        figures::hand_path(&format!("{what}: hand path"), run),
+        plots::hand_path(&format!("{what}: hand path"), &run.log),
     ));
 }
 
 // ------------------------------------------------------------------ 3-DOF curve
 
 fn curve_run(ctx: &Ctx, file: &str, speed: Option<f64>) -> Result<Run, RunFailure> {
-    let mut ov = vec![string("reference.path", "li_han_smooth_curve")];
+    let mut ov = vec![string("reference.kind", "li_han_smooth_curve")];
     if let Some(v) = speed {
         ov.push(float("reference.speed_m_s", v));
     }
@@ -198,7 +203,7 @@ pub fn lines_3dof(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
     let mut runs = Vec::new();
     for i in 0..3 {
         let ov = vec![
-            string("reference.path", "li_han_line"),
+            string("reference.kind", "li_han_line"),
             integer("reference.index", i),
         ];
         runs.push(scenarios::run(ctx, file, &quick(ctx, ov))?);
@@ -252,20 +257,20 @@ pub fn lines_3dof(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
         ));
     }
     let what = format!("{} — 3 lines", method_name(m));
-    let named: Vec<(String, &Run)> = runs
+    let named: Vec<(String, &armctl_sim::Log)> = runs
         .iter()
         .enumerate()
-        .map(|(i, r)| (format!("line {} (x = {} m)", i + 1, [0.2, 0.1, 0.0][i]), r))
+        .map(|(i, r)| (format!("line {} (x = {} m)", i + 1, [0.2, 0.1, 0.0][i]), &r.log))
         .collect();
     out.figures.push(figures::out(
         "hand_error",
         format!("{what}: hand error on each line; line 3 passes through the singular origin"),
-        figures::hand_errors(&format!("{what}: hand error"), &named, false),
+        plots::hand_errors(&format!("{what}: hand error"), &named, false),
     ));
     out.figures.push(figures::out(
         "line3_path",
         format!("{what}: line 3 (through the origin), hand x, y, z against the reference"),
-        figures::hand_path(&format!("{what}: line 3"), &runs[2]),
+        plots::hand_path(&format!("{what}: line 3"), &runs[2].log),
     ));
     for (i, r) in runs.iter().enumerate() {
         scenarios::write_log(
@@ -301,7 +306,7 @@ fn singular_values(run: &Run) -> Vec<f64> {
 }
 
 fn min_singular_value(run: &Run, t0: f64, t1: f64) -> f64 {
-    let t = scenarios::times(&run.log);
+    let t = plots::times(&run.log);
     singular_values(run)
         .into_iter()
         .zip(t)
@@ -313,7 +318,7 @@ fn min_singular_value(run: &Run, t0: f64, t1: f64) -> f64 {
 /// `li_han_3dof_triangle` and its baselines.
 pub fn triangle_3dof(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
     let file = lh3_file("lh3_triangle.toml", m);
-    let ov = vec![string("reference.path", "li_han_triangle")];
+    let ov = vec![string("reference.kind", "li_han_triangle")];
     // The quick cut would drop segment 3; run the triangle whole (12 s).
     let run = match scenarios::run(ctx, file, &ov) {
         Ok(r) => r,
@@ -323,7 +328,7 @@ pub fn triangle_3dof(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
         Err(RunFailure(msg)) if m != Method::Paper && msg.contains("IK conversion") => {
             let mut out = Outcome {
                 setup: format!(
-                    "`xtask/scenarios/{file}` with `reference.path = \"li_han_triangle\"`: Li–Han 3-DOF arm, {}.",
+                    "`xtask/scenarios/{file}` with `reference.kind = \"li_han_triangle\"`: Li–Han 3-DOF arm, {}.",
                     method_name(m)
                 ),
                 pass: true,
@@ -375,7 +380,7 @@ pub fn triangle_3dof(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
         }
     }
     let what = format!("{} — triangle", method_name(m));
-    let t = scenarios::times(&run.log);
+    let t = plots::times(&run.log);
     if t.len() >= 2 {
         out.figures.push(figures::out(
             "singular_values",
@@ -403,7 +408,7 @@ pub fn triangle_3dof(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
 /// `li_han_3dof_moving_target` and its baselines.
 pub fn moving_target_3dof(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
     let file = lh3_file("lh3_moving_target.toml", m);
-    let mut ov = vec![string("reference.path", "li_han_moving_target")];
+    let mut ov = vec![string("reference.kind", "li_han_moving_target")];
     if m != Method::Paper {
         // Same start as the paper's run: at rest at q = 0, 0.46 m from the target.
         ov.push(float("metrics.within_m", 0.01));
@@ -456,7 +461,7 @@ fn puma_file(m: Method, constant_gain: bool) -> &'static str {
 }
 
 fn puma_run(ctx: &Ctx, file: &str, fast: bool) -> Result<Run, RunFailure> {
-    let mut ov = vec![string("reference.path", "li_han_curve17")];
+    let mut ov = vec![string("reference.kind", "li_han_curve17")];
     if fast {
         ov.push(float("reference.peak_speed_m_s", 0.5));
     }
@@ -545,7 +550,7 @@ fn damping_sensitivity(ctx: &Ctx, out: &mut Outcome, fast: bool) -> Result<(), R
     let base = crate::gains::scenario_gains()
         .map_err(RunFailure)?
         .into_iter()
-        .find(|(f, k, _)| *f == "puma_curve17.toml" && *k == "controller.li_han.joint_damping")
+        .find(|(f, k, _)| *f == "puma_curve17.toml" && *k == "controller.joint_damping")
         .map(|(_, _, v)| v)
         .ok_or_else(|| RunFailure("no damping rule for puma_curve17.toml".into()))?;
     let scales = [1.0, 0.3, 0.1, 0.03];
@@ -553,8 +558,8 @@ fn damping_sensitivity(ctx: &Ctx, out: &mut Outcome, fast: bool) -> Result<(), R
     for k in scales {
         let kd: Vec<f64> = base.iter().map(|d| d * k).collect();
         let mut ov = vec![
-            string("reference.path", "li_han_curve17"),
-            floats("controller.li_han.joint_damping", &kd),
+            string("reference.kind", "li_han_curve17"),
+            floats("controller.joint_damping", &kd),
         ];
         if fast {
             ov.push(float("reference.peak_speed_m_s", 0.5));
@@ -634,11 +639,11 @@ fn puma_constant(ctx: &Ctx, fast: bool) -> Result<Outcome, RunFailure> {
         format!(
             "PUMA 560, {what}: hand error with a constant gain β = 300 N/m and with the nonlinear gain (18)"
         ),
-        figures::hand_errors(
+        plots::hand_errors(
             &format!("PUMA {what}: constant gain against (18)"),
             &[
-                ("constant β = 300 N/m".into(), &constant),
-                ("gain (18)".into(), &nonlinear),
+                ("constant β = 300 N/m".into(), &constant.log),
+                ("gain (18)".into(), &nonlinear.log),
             ],
             true,
         ),

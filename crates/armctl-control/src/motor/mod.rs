@@ -1,6 +1,8 @@
-//! Permanent-magnet DC motor drives: the parameters both the plant (forward
-//! model, in `armctl-sim`) and the controllers (inverse model) use, and the
-//! adapter that lets a torque controller drive a voltage plant.
+//! Permanent-magnet DC motor drives, in one place: the parameters both the
+//! plant (forward model, integrated by `armctl-sim`) and the controllers
+//! (inverse model) use, their joint-side (reflected) quantities, the
+//! presets ([`MotorPreset`]), and the two adapters between command kinds
+//! ([`TorqueToVoltage`], [`VoltageToTorque`]).
 //!
 //! # The drive model (shared contract with `armctl-sim`)
 //!
@@ -29,10 +31,24 @@
 //! ([`InverseMotorTerms`]): a controller rarely knows q̈, so by default it
 //! uses the reference acceleration when one is given, else zero.
 //! [`MotorParameters::torque_for_voltage`] is the exact inverse of that map
-//! (same terms, same q̈), which [`VoltageAdapter`] uses to report the
+//! (same terms, same q̈), which [`TorqueToVoltage`] uses to report the
 //! applied torque back to the controller it wraps.
+//!
+//! # Joint-side (reflected) coefficients
+//!
+//! With the signed gear ratio G: torque per volt `G K_t / R`, back-EMF
+//! damping `G² K_t K_e / R`, rotor inertia `G² J_m` (the armature added to
+//! the joint's diagonal of M(q)), viscous friction `G² B_m`, and the Coulomb
+//! magnitudes for positive and negative joint motion
+//! ([`MotorParameters::reflected_coulomb`]).
 
-use crate::interface::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
+mod adapter;
+mod presets;
+
+pub use adapter::{TorqueToVoltage, VoltageToTorque};
+pub use presets::{MotorPreset, PUMA560_RESISTANCE, PUMA560_TORQUE_CONSTANT, STANFORD_TABLE};
+
+use crate::interface::ControlError;
 use crate::util;
 
 /// One joint's DC motor and gearbox (SI units; motor-side friction and
@@ -121,7 +137,7 @@ impl MotorParameters {
     /// on and the true q̈ this is [`MotorParameters::joint_torque`]; with a
     /// term off it is the torque the *model that produced the voltage*
     /// attributes to it (what a torque controller behind
-    /// [`VoltageAdapter`] should be told it applied).
+    /// [`TorqueToVoltage`] should be told it applied).
     pub fn torque_for_voltage(&self, voltage: f64, qd: f64, qdd: f64, terms: InverseMotorTerms) -> f64 {
         let g = self.gear_ratio;
         let wm = g * qd;
@@ -133,6 +149,33 @@ impl MotorParameters {
             motor_torque -= self.viscous * wm + self.coulomb_torque(wm);
         }
         g * motor_torque
+    }
+
+    /// Joint torque per volt, `G K_t / R` (signed).
+    pub fn torque_per_volt(&self) -> f64 {
+        self.gear_ratio * self.torque_constant / self.resistance
+    }
+    /// Back-EMF damping at the joint, `G² K_t K_e / R`.
+    pub fn back_emf_damping(&self) -> f64 {
+        self.gear_ratio * self.gear_ratio * self.torque_constant * self.back_emf / self.resistance
+    }
+    /// Rotor inertia at the joint, `G² J_m` (the armature).
+    pub fn reflected_inertia(&self) -> f64 {
+        self.gear_ratio * self.gear_ratio * self.rotor_inertia
+    }
+    /// Viscous friction at the joint, `G² B_m`.
+    pub fn reflected_viscous(&self) -> f64 {
+        self.gear_ratio * self.gear_ratio * self.viscous
+    }
+    /// Coulomb friction magnitudes at the joint for positive, negative joint motion.
+    pub fn reflected_coulomb(&self) -> (f64, f64) {
+        // positive joint motion spins the motor with the sign of G
+        let g = self.gear_ratio.abs();
+        if self.gear_ratio > 0.0 {
+            (g * self.coulomb.0, -g * self.coulomb.1)
+        } else {
+            (-g * self.coulomb.1, g * self.coulomb.0)
+        }
     }
 }
 
@@ -152,154 +195,6 @@ impl Default for InverseMotorTerms {
             rotor_inertia: true,
             friction: true,
         }
-    }
-}
-
-/// Wraps a torque controller so that it drives a voltage plant through the
-/// inverse DC-motor model, optionally clamping to ±`voltage_limit`.
-#[derive(Debug, Clone)]
-pub struct VoltageAdapter<C> {
-    inner: C,
-    motors: Vec<MotorParameters>,
-    terms: InverseMotorTerms,
-    voltage_limit: f64,
-    torque: Vec<f64>,
-    last_qd: Vec<f64>,
-    /// The q̈ the last step's inverse model used (reference q̈, or 0).
-    last_qdd: Vec<f64>,
-    name: String,
-}
-
-impl<C: Controller> VoltageAdapter<C> {
-    /// Wraps `inner` (which must output torques) with one motor per joint.
-    /// `voltage_limit` is the amplifier limit (V, > 0; `f64::INFINITY` = none).
-    pub fn new(
-        inner: C,
-        motors: Vec<MotorParameters>,
-        terms: InverseMotorTerms,
-        voltage_limit: f64,
-    ) -> Result<Self, ControlError> {
-        if inner.output_kind() != Actuation::Torque {
-            return Err(ControlError::InvalidParameter {
-                name: "inner".to_string(),
-                reason: "the voltage adapter wraps a torque controller".to_string(),
-            });
-        }
-        let n = inner.dof();
-        if motors.len() != n {
-            return Err(ControlError::DimensionMismatch {
-                what: "motors".to_string(),
-                expected: n,
-                got: motors.len(),
-            });
-        }
-        for (j, m) in motors.iter().enumerate() {
-            m.validate(j)?;
-        }
-        if voltage_limit.is_nan() || voltage_limit <= 0.0 {
-            return Err(ControlError::InvalidParameter {
-                name: "voltage_limit".to_string(),
-                reason: format!("must be positive (or infinite), got {voltage_limit}"),
-            });
-        }
-        let name = format!("{}+motor", inner.name());
-        Ok(VoltageAdapter {
-            inner,
-            motors,
-            terms,
-            voltage_limit,
-            torque: vec![0.0; n],
-            last_qd: vec![0.0; n],
-            last_qdd: vec![0.0; n],
-            name,
-        })
-    }
-
-    /// The wrapped torque controller.
-    pub fn inner(&self) -> &C {
-        &self.inner
-    }
-
-    /// The torque the wrapped controller asked for at the last step.
-    pub fn last_torque(&self) -> &[f64] {
-        &self.torque
-    }
-}
-
-impl<C: Controller> Controller for VoltageAdapter<C> {
-    fn name(&self) -> &str {
-        &self.name
-    }
-    fn dof(&self) -> usize {
-        self.inner.dof()
-    }
-    fn period(&self) -> f64 {
-        self.inner.period()
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        self.inner.reference_kind()
-    }
-    fn output_kind(&self) -> Actuation {
-        Actuation::Voltage
-    }
-    fn reset(&mut self) {
-        self.inner.reset();
-        self.torque.iter_mut().for_each(|v| *v = 0.0);
-        self.last_qd.iter_mut().for_each(|v| *v = 0.0);
-        self.last_qdd.iter_mut().for_each(|v| *v = 0.0);
-    }
-    fn step(
-        &mut self,
-        measurement: &Measurement,
-        reference: &Reference,
-        command: &mut [f64],
-    ) -> Result<(), ControlError> {
-        let n = self.dof();
-        util::check_command(command, n)?;
-        util::check_measurement(measurement, n)?;
-        self.inner.step(measurement, reference, &mut self.torque)?;
-        for j in 0..n {
-            let qd = measurement.qd[j];
-            let qdd = match &reference.joint {
-                Some(s) if s.qdd.len() == n => s.qdd[j],
-                _ => 0.0,
-            };
-            let v = self.motors[j].voltage_for_torque(self.torque[j], qd, qdd, self.terms);
-            command[j] = v.clamp(-self.voltage_limit, self.voltage_limit);
-            self.last_qd[j] = qd;
-            self.last_qdd[j] = qdd;
-        }
-        util::check_finite_command(measurement.t, command)
-    }
-    /// Tells the inner controller the torque the applied voltage stands for,
-    /// through the exact inverse of the map the last step used
-    /// ([`MotorParameters::torque_for_voltage`]: same terms, same measured
-    /// q̇, same q̈ — the reference's, since q̈ is not measured). So an
-    /// unsaturated command reports back exactly the torque the inner
-    /// controller asked for, and a clamped one the torque of the clamped
-    /// voltage under the same model. (Before the second-pass review this
-    /// used the forward model with q̈ = 0 and all friction terms, which
-    /// reported τ + G² Jm q̈_d — and −G τ_f with friction compensation off —
-    /// as "applied" even when nothing saturated.)
-    fn applied(&mut self, applied: &[f64]) {
-        let n = self.dof().min(applied.len());
-        for j in 0..n {
-            if applied[j].is_finite() {
-                self.torque[j] = self.motors[j].torque_for_voltage(
-                    applied[j],
-                    self.last_qd[j],
-                    self.last_qdd[j],
-                    self.terms,
-                );
-            }
-        }
-        self.inner.applied(&self.torque[..n]);
-    }
-    fn parameter_names(&self) -> Vec<String> {
-        self.inner.parameter_names()
-    }
-    fn parameters(&self, out: &mut [f64]) {
-        self.inner.parameters(out)
     }
 }
 

@@ -1,0 +1,83 @@
+//! `[robot]` and the true arm: the named model (built-in or URDF), its tip,
+//! and the plant's perturbations the controller does not know about
+//! (payload, mass scale).
+
+use crate::error::{at, Problem, ScenarioError};
+use crate::schema::PlantSpec;
+use crate::Loaded;
+use armctl_dynamics::units::pounds;
+use armctl_dynamics::{robots, Model};
+use nalgebra::Vector3;
+use std::path::Path;
+
+/// The URDFs bundled with `armctl-dynamics`, by name.
+const BUNDLED_URDF: &[(&str, &str)] = &[
+    ("ur5", "crates/armctl-dynamics/urdf/ur5.urdf"),
+    ("panda", "crates/armctl-dynamics/urdf/panda.urdf"),
+];
+
+/// The robot named in `[robot]` (URDF paths relative to the scenario file).
+pub(crate) fn model(loaded: &Loaded) -> Result<Model, ScenarioError> {
+    let spec = &loaded.scenario.robot;
+    let name = spec.model.as_str();
+    let model = if robots::BUILT_IN.contains(&name) {
+        robots::by_name_or_path(name)
+    } else {
+        let bundled = BUNDLED_URDF.iter().find(|(n, _)| *n == name).map(|(_, p)| *p);
+        let mut path = loaded.base_dir.join(bundled.unwrap_or(name));
+        if let (Some(rel), false) = (bundled, path.is_file()) {
+            path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(rel);
+        }
+        if !path.is_file() && !name.ends_with(".urdf") && !name.contains('/') {
+            let mut builtin = robots::BUILT_IN.to_vec();
+            builtin.extend(BUNDLED_URDF.iter().map(|(n, _)| *n));
+            return Err(ScenarioError::invalid(
+                "robot.model",
+                Problem::UnknownRobot {
+                    name: name.to_string(),
+                    builtin,
+                },
+            ));
+        }
+        Model::from_urdf_file(&path)
+    }
+    .map_err(at("robot.model"))?;
+    match &spec.tip {
+        Some(tip) => model.with_tip(tip).map_err(at("robot.tip")),
+        None => Ok(model),
+    }
+}
+
+/// The plant's arm: `nominal` with the payload and mass scale of `[plant]`.
+pub(crate) fn true_model(nominal: &Model, p: &PlantSpec) -> Result<Model, ScenarioError> {
+    let payload = match (p.payload_kg, p.payload_lb) {
+        (Some(_), Some(_)) => {
+            return Err(ScenarioError::invalid(
+                "plant.payload_kg",
+                Problem::Conflicts { with: "payload_lb" },
+            ))
+        }
+        (Some(kg), None) => kg,
+        (None, Some(lb)) => pounds(lb),
+        (None, None) => 0.0,
+    };
+    let mut m = nominal.clone();
+    if p.mass_scale != 1.0 {
+        m = armctl_sim::perturb::scale_masses(&m, p.mass_scale).map_err(|_| {
+            ScenarioError::invalid(
+                "plant.mass_scale",
+                Problem::OutOfRange {
+                    value: p.mass_scale,
+                    expected: "finite and > 0",
+                },
+            )
+        })?;
+    }
+    // a zero payload leaves the model as it is (bit for bit)
+    if payload != 0.0 {
+        m = m
+            .with_payload(payload, Vector3::from(p.payload_offset_m))
+            .map_err(at("plant.payload"))?;
+    }
+    Ok(m)
+}
