@@ -18,7 +18,6 @@ pub mod ik;
 pub mod integrator;
 pub mod log;
 pub mod metrics;
-pub mod perturb;
 pub mod plant;
 pub mod reference;
 pub mod rng;

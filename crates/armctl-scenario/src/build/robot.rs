@@ -8,34 +8,23 @@ use crate::Loaded;
 use armctl_dynamics::units::pounds;
 use armctl_dynamics::{robots, Model};
 use nalgebra::Vector3;
-use std::path::Path;
 
-/// The URDFs bundled with `armctl-dynamics`, by name.
-const BUNDLED_URDF: &[(&str, &str)] = &[
-    ("ur5", "crates/armctl-dynamics/urdf/ur5.urdf"),
-    ("panda", "crates/armctl-dynamics/urdf/panda.urdf"),
-];
-
-/// The robot named in `[robot]` (URDF paths relative to the scenario file).
+/// The robot named in `[robot]`: a built-in (embedded in `armctl-dynamics`,
+/// ur5 and panda included, so an installed binary needs no source tree) or
+/// a URDF path relative to the scenario file.
 pub(crate) fn model(loaded: &Loaded) -> Result<Model, ScenarioError> {
     let spec = &loaded.scenario.robot;
     let name = spec.model.as_str();
     let model = if robots::BUILT_IN.contains(&name) {
-        robots::by_name_or_path(name)
+        robots::by_name(name)
     } else {
-        let bundled = BUNDLED_URDF.iter().find(|(n, _)| *n == name).map(|(_, p)| *p);
-        let mut path = loaded.base_dir.join(bundled.unwrap_or(name));
-        if let (Some(rel), false) = (bundled, path.is_file()) {
-            path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(rel);
-        }
+        let path = loaded.base_dir.join(name);
         if !path.is_file() && !name.ends_with(".urdf") && !name.contains('/') {
-            let mut builtin = robots::BUILT_IN.to_vec();
-            builtin.extend(BUNDLED_URDF.iter().map(|(n, _)| *n));
             return Err(ScenarioError::invalid(
                 "robot.model",
                 Problem::UnknownRobot {
                     name: name.to_string(),
-                    builtin,
+                    builtin: robots::BUILT_IN.to_vec(),
                 },
             ));
         }
@@ -63,15 +52,7 @@ pub(crate) fn true_model(nominal: &Model, p: &PlantSpec) -> Result<Model, Scenar
     };
     let mut m = nominal.clone();
     if p.mass_scale != 1.0 {
-        m = armctl_sim::perturb::scale_masses(&m, p.mass_scale).map_err(|_| {
-            ScenarioError::invalid(
-                "plant.mass_scale",
-                Problem::OutOfRange {
-                    value: p.mass_scale,
-                    expected: "finite and > 0",
-                },
-            )
-        })?;
+        m = m.scale_masses(p.mass_scale).map_err(at("plant.mass_scale"))?;
     }
     // a zero payload leaves the model as it is (bit for bit)
     if payload != 0.0 {
