@@ -8,62 +8,9 @@
 use crate::io::Messages;
 use crate::outdir::OutDir;
 use crate::CliError;
-use armctl_plot::{Figure, Panel, Series};
-use armctl_scenario::{self as scenario, sweep::parse_override};
+use armctl_scenario::{self as scenario, error_chain, parse_override, ProgressBar, RunProgress};
 use armctl_sim::log::{Layout, Log};
-use armctl_sim::runner::Observer;
-use std::io::Write;
 use std::path::{Path, PathBuf};
-
-/// A one-line progress bar on stderr, redrawn at most 50 times.
-pub struct ProgressBar {
-    label: String,
-    last: usize,
-    enabled: bool,
-}
-
-impl ProgressBar {
-    /// A bar labelled `label`; silent if `enabled` is false.
-    pub fn new(label: &str, enabled: bool) -> Self {
-        ProgressBar {
-            label: label.to_string(),
-            last: usize::MAX,
-            enabled,
-        }
-    }
-    /// Draws `done / total`.
-    pub fn draw(&mut self, done: usize, total: usize) {
-        if !self.enabled || total == 0 {
-            return;
-        }
-        let width = 40;
-        let filled = (done * width) / total;
-        let step = (done * 50) / total;
-        if step == self.last && done != total {
-            return;
-        }
-        self.last = step;
-        let mut err = std::io::stderr().lock();
-        let _ = write!(
-            err,
-            "\r{} [{}{}] {:3}%",
-            self.label,
-            "#".repeat(filled),
-            ".".repeat(width - filled),
-            done * 100 / total
-        );
-        if done == total {
-            let _ = writeln!(err);
-        }
-        let _ = err.flush();
-    }
-}
-
-impl Observer for ProgressBar {
-    fn on_sample(&mut self, k: usize, total: usize, _row: &[f64]) {
-        self.draw(k + 1, total);
-    }
-}
 
 /// Arguments of `armctl run`.
 #[derive(Debug, clap::Args)]
@@ -138,16 +85,18 @@ pub fn main(p: RunArgs, msg: Messages) -> Result<(), CliError> {
         .iter()
         .map(|s| parse_override(s))
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| CliError::usage(format!("--set: {e}")))?;
-    let loaded = scenario::load_with_overrides(&p.scenario, &overrides).map_err(CliError::input)?;
-    let mut built = scenario::build(&loaded).map_err(CliError::input)?;
+        .map_err(|e| CliError::usage(format!("--set: {}", error_chain(&e))))?;
+    let loaded = scenario::load_with_overrides(&p.scenario, &overrides)
+        .map_err(|e| CliError::input(error_chain(&e)))?;
+    let mut built = scenario::build(&loaded).map_err(|e| CliError::input(error_chain(&e)))?;
     for w in &built.warnings {
         msg.warning(w);
     }
     check_log_size(&built, p.max_log_mib)?;
     let long = built.runner.samples() >= 500;
-    let mut bar = ProgressBar::new(&built.name, long && msg.progress());
-    let outcome = scenario::run_built(&mut built, &mut bar);
+    let bar = ProgressBar::new(&built.name, built.runner.samples(), long && msg.progress());
+    let outcome = scenario::run_built(&mut built, &mut RunProgress(&bar));
+    bar.close();
     write_outputs(&out, &outcome.log, &outcome.summary, !p.no_plots)?;
     let s = &outcome.summary;
     msg.result(format_args!(
@@ -189,111 +138,10 @@ pub fn write_outputs(
     js.write_str("\n")?;
     dir.commit("summary.json", js)?;
     if plots && log.len() >= 2 {
-        for (name, fig) in figures(log) {
+        for (name, fig) in scenario::figures::standard(log) {
             dir.write_with(&format!("{name}.png"), |tmp| fig.save_png(tmp))?;
             dir.write_with(&format!("{name}.svg"), |tmp| fig.save_svg(tmp))?;
         }
     }
     Ok(())
-}
-
-fn unit(log: &Log, i: usize) -> &'static str {
-    if log.prismatic[i] {
-        "m"
-    } else {
-        "rad"
-    }
-}
-
-/// The standard figures of a run log.
-pub fn figures(log: &Log) -> Vec<(String, Figure)> {
-    let l = log.layout;
-    let t = log.times();
-    let col = |c: usize| log.column(c);
-    let mut out = Vec::new();
-    let title = format!("{} — ", log.controller);
-
-    let mut joints = Figure::new(format!("{title}joint tracking"), "time (s)");
-    for i in 0..l.n {
-        joints = joints.panel(
-            Panel::new(format!("q{} ({})", i + 1, unit(log, i)))
-                .title(format!("joint {} `{}`", i + 1, log.joint_names[i]))
-                .series(Series::new("actual", t.clone(), col(l.q() + i)))
-                .series(Series::new("reference", t.clone(), col(l.qref() + i)).dashed()),
-        );
-    }
-    out.push(("joints".to_string(), joints.size(900, 220 * l.n as u32)));
-
-    let mut errors = Figure::new(format!("{title}tracking errors"), "time (s)");
-    for i in 0..l.n {
-        let e: Vec<f64> = log.rows().map(|r| r[l.q() + i] - r[l.qref() + i]).collect();
-        errors = errors.panel(
-            Panel::new(format!("e{} ({})", i + 1, unit(log, i))).series(Series::new(
-                format!("q{} − ref", i + 1),
-                t.clone(),
-                e,
-            )),
-        );
-    }
-    let hand: Vec<f64> = log
-        .rows()
-        .map(|r| {
-            (0..3)
-                .map(|c| (r[l.tip() + c] - r[l.tipref() + c]).powi(2))
-                .sum::<f64>()
-                .sqrt()
-        })
-        .collect();
-    errors = errors.panel(Panel::new("hand error (m)").series(Series::new("‖p − p_ref‖", t.clone(), hand)));
-    out.push(("errors".to_string(), errors.size(900, 200 * (l.n as u32 + 1))));
-
-    let mut cart = Figure::new(format!("{title}hand path"), "time (s)");
-    for (c, axis) in ["x", "y", "z"].iter().enumerate() {
-        cart = cart.panel(
-            Panel::new(format!("{axis} (m)"))
-                .series(Series::new("actual", t.clone(), col(l.tip() + c)))
-                .series(Series::new("reference", t.clone(), col(l.tipref() + c)).dashed()),
-        );
-    }
-    out.push(("cartesian".to_string(), cart.size(900, 700)));
-    let plan = Figure::new(format!("{title}hand path, top view"), "x (m)").panel(
-        Panel::new("y (m)")
-            .series(Series::new("actual", col(l.tip()), col(l.tip() + 1)))
-            .series(Series::new("reference", col(l.tipref()), col(l.tipref() + 1)).dashed()),
-    );
-    out.push(("cartesian_xy".to_string(), plan.size(700, 600)));
-
-    let mut cmd = Figure::new(format!("{title}commands"), "time (s)");
-    for i in 0..l.n {
-        cmd = cmd.panel(
-            Panel::new(format!("u{}", i + 1))
-                .series(Series::new("computed", t.clone(), col(l.u() + i)).dashed())
-                .series(Series::new("applied", t.clone(), col(l.ua() + i))),
-        );
-    }
-    out.push(("commands".to_string(), cmd.size(900, 200 * l.n as u32)));
-
-    let names = log.parameter_names();
-    if !names.is_empty() {
-        // group parameters by their prefix before the first '.' (e.g. `joint0`)
-        let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
-        for (k, name) in names.iter().enumerate() {
-            let g = name.split('.').next().unwrap_or(name).to_string();
-            match groups.iter_mut().find(|(n, _)| *n == g) {
-                Some((_, v)) => v.push(k),
-                None => groups.push((g, vec![k])),
-            }
-        }
-        let mut fig = Figure::new(format!("{title}estimated parameters"), "time (s)");
-        for (g, ks) in &groups {
-            let mut panel = Panel::new(g.clone());
-            for &k in ks {
-                panel = panel.series(Series::new(names[k].to_string(), t.clone(), col(l.params() + k)));
-            }
-            fig = fig.panel(panel);
-        }
-        out.push(("parameters".to_string(), fig.size(900, 200 * groups.len() as u32)));
-    }
-    let _ = Layout::T;
-    out
 }
