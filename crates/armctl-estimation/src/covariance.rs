@@ -5,13 +5,17 @@
 //! arithmetic, so s·Pᵢⱼ − c·(gᵢgⱼ) is the same number in both triangles. No
 //! Joseph form: it costs O(p³) and still does not guarantee definiteness;
 //! for ill-conditioned problems use [`UdFactors`](crate::UdFactors).
+//!
+//! Two buffers: the pre-check writes the candidate P(k) into the spare one
+//! and checks its diagonal there, and the commit only swaps, so each entry is
+//! computed once and a refused sample leaves P(k−1) as it was.
 
 use nalgebra::allocator::Allocator;
 use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1};
 
 use crate::estimator::form::FormOps;
 use crate::estimator::{CovarianceForm, OutputShape, Rls};
-use crate::linalg::{dot, Plan};
+use crate::linalg::{nan_unless_finite, Plan};
 
 /// P(k) stored as a full, exactly symmetric matrix. Cost per update:
 /// p² multiply–adds for g = Pφ and p² for the rank-one update.
@@ -20,15 +24,27 @@ pub struct Covariance<D: Dim>
 where
     DefaultAllocator: Allocator<D> + Allocator<D, D>,
 {
-    p: OMatrix<f64, D, D>,
+    /// P(k) is `bufs[cur]`; the other buffer receives the candidate P(k+1).
+    bufs: [OMatrix<f64, D, D>; 2],
+    cur: usize,
     p0: OMatrix<f64, D, D>,
     /// Scratch: g = P(k−1) φ.
     g: OVector<f64, D>,
-    /// tr P(k): the sum of the new diagonal the pre-check formed, which is
-    /// bit-for-bit the trace of the committed P (same terms, same order).
+    /// tr P(k), the sum of its diagonal in index order, formed when the
+    /// candidate was checked (so never recomputed).
     trace: f64,
     trace0: f64,
     pending_trace: f64,
+}
+
+impl<D: Dim> Covariance<D>
+where
+    DefaultAllocator: Allocator<D> + Allocator<D, D>,
+{
+    #[inline]
+    fn p(&self) -> &OMatrix<f64, D, D> {
+        &self.bufs[self.cur & 1]
+    }
 }
 
 impl<D: Dim> CovarianceForm<D> for Covariance<D> where DefaultAllocator: Allocator<D> + Allocator<D, D> {}
@@ -41,7 +57,8 @@ where
         let trace0 = p0.trace();
         let (dim, _) = d.shape_generic();
         Self {
-            p: p0.clone(),
+            bufs: [p0.clone(), p0.clone()],
+            cur: 0,
             p0,
             g: OVector::zeros_generic(dim, U1),
             trace: trace0,
@@ -51,23 +68,15 @@ where
     }
 
     #[inline]
-    fn gain(&mut self, phi: &[f64]) -> (f64, f64, f64) {
-        // P is symmetric and column-major, so row i is the contiguous column i.
-        let n = phi.len();
-        let (mut r, mut gg) = (0.0, 0.0);
-        for ((gi, col), &fi) in self
-            .g
-            .as_mut_slice()
-            .iter_mut()
-            .zip(self.p.as_slice().chunks_exact(n))
-            .zip(phi)
-        {
-            let s = dot(col, phi);
-            *gi = s;
-            r += fi * s;
-            gg += s * s;
-        }
-        (r, gg, self.trace)
+    fn gain(&mut self, phi: &[f64]) -> (f64, f64) {
+        let p = self.bufs[self.cur & 1].as_slice();
+        let r = sym_matvec(self.g.as_mut_slice(), p, phi);
+        (r, self.trace)
+    }
+
+    #[inline]
+    fn gg(&self) -> f64 {
+        self.g.iter().fold(0.0, |s, &gi| s + gi * gi)
     }
 
     #[inline]
@@ -77,27 +86,30 @@ where
 
     #[inline]
     fn precheck(&mut self, pl: &Plan, step_bound: f64) -> bool {
-        let n = self.g.len();
-        let mut new_trace = 0.0;
-        let mut ok = true;
-        for (i, (&gi, col)) in self.g.iter().zip(self.p.as_slice().chunks_exact(n)).enumerate() {
-            let dii = pl.scale * col[i] - pl.coef * (gi * gi);
-            ok &= dii > 0.0 && dii.is_finite() && (step_bound * gi).is_finite();
+        let [a, b] = &mut self.bufs;
+        let (old, new) = if self.cur & 1 == 0 { (&*a, b) } else { (&*b, a) };
+        let g = self.g.as_slice();
+        rank_one(new.as_mut_slice(), old.as_slice(), g, pl.scale, pl.coef);
+        // Every new diagonal entry positive (false for NaN) and their sum
+        // finite ⇔ every entry positive and finite and the trace finite; one
+        // comparison covers every θ̂ increment bound·gᵢ.
+        let n = g.len();
+        let new = new.as_slice();
+        let (mut new_trace, mut steps) = (0.0, 0.0);
+        let mut positive = true;
+        for (i, &gi) in g.iter().enumerate() {
+            let dii = new[i * (n + 1)];
+            positive &= dii > 0.0;
             new_trace += dii;
+            steps += nan_unless_finite(step_bound * gi);
         }
         self.pending_trace = new_trace;
-        ok && new_trace.is_finite()
+        positive & (nan_unless_finite(new_trace) == 0.0) & (steps == 0.0)
     }
 
     #[inline]
-    fn commit(&mut self, pl: &Plan) -> bool {
-        let n = self.g.len();
-        let g = self.g.as_slice();
-        for (col, &gj) in self.p.as_mut_slice().chunks_exact_mut(n).zip(g) {
-            for (pij, &gi) in col.iter_mut().zip(g) {
-                *pij = pl.scale * *pij - pl.coef * (gi * gj);
-            }
-        }
+    fn commit(&mut self, _pl: &Plan) -> bool {
+        self.cur ^= 1;
         self.trace = self.pending_trace;
         false
     }
@@ -108,12 +120,47 @@ where
     }
 
     fn entry(&self, i: usize, j: usize) -> f64 {
-        self.p[(i, j)]
+        self.p()[(i, j)]
     }
 
     fn restore(&mut self) {
-        self.p.copy_from(&self.p0);
+        let cur = self.cur & 1;
+        self.bufs[cur].copy_from(&self.p0);
         self.trace = self.trace0;
+    }
+}
+
+/// g = P φ for a symmetric column-major P (n × n, n = `g.len()`); returns
+/// r = φᵀg. Column by column, g = Σⱼ P[:, j] φⱼ: lane i accumulates
+/// 0 + Pᵢ₀φ₀ + Pᵢ₁φ₁ + … in the same order as the dot product of row i (P is
+/// bit-exactly symmetric), and the lanes are independent, so it vectorises
+/// without reassociating anything. Slices in, so the compiler knows `g`
+/// does not alias `p`.
+#[inline]
+fn sym_matvec(g: &mut [f64], p: &[f64], phi: &[f64]) -> f64 {
+    let n = g.len();
+    let (first, rest) = p.split_at(n);
+    let f0 = phi[0];
+    for (gi, &pi0) in g.iter_mut().zip(first) {
+        *gi = 0.0 + pi0 * f0;
+    }
+    for (col, &fj) in rest.chunks_exact(n).zip(&phi[1..]) {
+        for (gi, &pij) in g.iter_mut().zip(col) {
+            *gi += pij * fj;
+        }
+    }
+    g.iter().zip(phi).fold(0.0, |r, (&gi, &fi)| r + fi * gi)
+}
+
+/// dst = scale · src − coef · g gᵀ (Koivo–Guo (12) in rank-one form), column
+/// by column.
+#[inline]
+fn rank_one(dst: &mut [f64], src: &[f64], g: &[f64], scale: f64, coef: f64) {
+    let n = g.len();
+    for ((d, s), &gj) in dst.chunks_exact_mut(n).zip(src.chunks_exact(n)).zip(g) {
+        for ((dij, &sij), &gi) in d.iter_mut().zip(s).zip(g) {
+            *dij = scale * sij - coef * (gi * gj);
+        }
     }
 }
 
@@ -123,7 +170,7 @@ where
 {
     /// The current covariance P(k) (exactly symmetric).
     pub fn covariance(&self) -> &OMatrix<f64, D, D> {
-        &self.form.p
+        self.form.p()
     }
 
     /// The initial covariance P(0), the target of covariance resets.

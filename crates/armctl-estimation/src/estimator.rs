@@ -74,15 +74,18 @@ pub(crate) mod form {
     {
         /// From a validated P(0) and its factors P(0) = U diag(d) Uᵀ.
         fn from_initial(p0: OMatrix<f64, D, D>, u: OMatrix<f64, D, D>, d: OVector<f64, D>) -> Self;
-        /// g = P(k−1)φ into scratch; returns (r = φᵀg, gᵀg, tr P(k−1)).
-        fn gain(&mut self, phi: &[f64]) -> (f64, f64, f64);
+        /// g = P(k−1)φ into scratch; returns (r = φᵀg, tr P(k−1)).
+        fn gain(&mut self, phi: &[f64]) -> (f64, f64);
+        /// gᵀg of the last [`gain`](Self::gain) (summed in index order).
+        fn gg(&self) -> f64;
         /// The g of the last [`gain`](Self::gain).
         fn g(&self) -> &[f64];
         /// Whether the step `plan` keeps P positive definite and finite and
-        /// `step_bound · gᵢ` finite (the largest θ̂ increment), before any
-        /// state is touched.
+        /// `step_bound · gᵢ` finite (the largest θ̂ increment). Leaves P(k−1)
+        /// as it is (a form may prepare the candidate P(k) in scratch).
         fn precheck(&mut self, plan: &Plan, step_bound: f64) -> bool;
-        /// Apply the covariance step `plan` (after a successful precheck).
+        /// Apply the covariance step `plan`; only ever called right after a
+        /// successful [`precheck`](Self::precheck) of the same plan.
         /// Returns `true` if the result left the positive finite range and
         /// was replaced by P(0).
         fn commit(&mut self, plan: &Plan) -> bool;
@@ -122,6 +125,8 @@ where
     pub(crate) theta0: OMatrix<f64, D, O::Dim>,
     pub(crate) lower: OMatrix<f64, D, O::Dim>,
     pub(crate) upper: OMatrix<f64, D, O::Dim>,
+    /// Some bound is not `ParamBound::FREE` (else projection is skipped).
+    pub(crate) bounded: bool,
     /// A-priori and a-posteriori residuals of the last applied update.
     pub(crate) prior: OVector<f64, O::Dim>,
     pub(crate) post: OVector<f64, O::Dim>,
@@ -227,6 +232,7 @@ where
             theta0,
             lower: OMatrix::from_element_generic(dim, outs, f64::NEG_INFINITY),
             upper: OMatrix::from_element_generic(dim, outs, f64::INFINITY),
+            bounded: false,
             prior: OVector::zeros_generic(outs, U1),
             post: OVector::zeros_generic(outs, U1),
             shape: PhantomData,
@@ -297,10 +303,16 @@ where
         self.core.last
     }
 
-    /// Clip Θ̂ into the box; returns whether anything moved.
+    /// Clip Θ̂ into the box; returns whether anything moved. Written as
+    /// selects (x < lower ? lower : x, then > upper) so it vectorises; the
+    /// same result as [`ParamBound::project`] entry by entry. Skipped while
+    /// every bound is free.
     #[inline]
     pub(crate) fn project(&mut self) -> bool {
-        let mut moved = false;
+        if !self.bounded {
+            return false;
+        }
+        let mut moved = 0u8;
         for ((t, &lower), &upper) in self
             .theta
             .as_mut_slice()
@@ -308,11 +320,19 @@ where
             .zip(self.lower.as_slice())
             .zip(self.upper.as_slice())
         {
-            let (v, m) = ParamBound { lower, upper }.project(*t);
-            *t = v;
-            moved |= m;
+            let x = *t;
+            let below = x < lower;
+            let above = x > upper;
+            *t = if below {
+                lower
+            } else if above {
+                upper
+            } else {
+                x
+            };
+            moved |= (below | above) as u8;
         }
-        moved
+        moved != 0
     }
 
     /// Set the bound of the entry at column-major `index` and project it.
@@ -325,6 +345,8 @@ where
         bound.validate(report_index)?;
         self.lower[index] = bound.lower;
         self.upper[index] = bound.upper;
+        self.bounded = self.lower.iter().any(|&l| l > f64::NEG_INFINITY)
+            || self.upper.iter().any(|&u| u < f64::INFINITY);
         let t = &mut self.theta[index];
         *t = bound.project(*t).0;
         Ok(())

@@ -20,6 +20,15 @@ pub(crate) fn abs(x: f64) -> f64 {
     }
 }
 
+/// x − x: exactly 0 when x is finite, NaN when it is ±∞ or NaN. Summing
+/// these over several values and comparing the sum with 0 tests all of them
+/// with one branch (and vectorises, unlike per-value `is_finite`).
+#[inline]
+#[allow(clippy::eq_op)]
+pub(crate) fn nan_unless_finite(x: f64) -> f64 {
+    x - x
+}
+
 /// a · b over equal-length slices.
 #[inline]
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -174,11 +183,16 @@ pub struct Plan {
 /// Below this, φᵀPφ is treated as "no excitation" by directional forgetting.
 const NO_EXCITATION: f64 = 1e-300;
 
-/// Plan one step. `trace` = tr P(k−1), `gg` = gᵀg. Returns `None` if the
-/// inputs show a broken covariance (r < 0 or non-finite).
+/// Plan one step. `trace` = tr P(k−1); `gg` gives gᵀg, asked for only when
+/// the trace ceiling could be active (exponential forgetting with
+/// tr P(k−1) above C·μ — tr[P − ggᵀ/(μ + r)] ≤ tr P — or directional
+/// forgetting). Returns `None` if the inputs show a broken covariance
+/// (r < 0 or non-finite, a non-finite trace or gᵀg). An overflowing gᵀg that
+/// is not asked for is caught by the forms' pre-check instead (it makes a
+/// candidate diagonal entry −∞ or NaN), so the sample is refused either way.
 #[inline]
-pub(crate) fn plan(f: &Forget, r: f64, trace: f64, gg: f64) -> Option<Plan> {
-    if !(r >= 0.0) || !r.is_finite() || !gg.is_finite() || !trace.is_finite() {
+pub(crate) fn plan(f: &Forget, r: f64, trace: f64, gg: impl FnOnce() -> f64) -> Option<Plan> {
+    if !(r >= 0.0) || nan_unless_finite(r) + nan_unless_finite(trace) != 0.0 {
         return None;
     }
     let mu = f.mu;
@@ -187,9 +201,12 @@ pub(crate) fn plan(f: &Forget, r: f64, trace: f64, gg: f64) -> Option<Plan> {
             // Koivo–Guo (12): P(k) = [P − g gᵀ/(μ + r)] / μ. One division on
             // the common path (1/μ is resolved at construction).
             let inv_den = 1.0 / (mu + r);
-            let tr_minus = trace - gg * inv_den;
-            if tr_minus > f.ceiling_mu {
-                return Some(capped(f.ceiling, r, trace, gg, mu));
+            if trace > f.ceiling_mu {
+                let gg = finite(gg())?;
+                let tr_minus = trace - gg * inv_den;
+                if tr_minus > f.ceiling_mu {
+                    return Some(capped(f.ceiling, r, trace, gg, mu));
+                }
             }
             let scale = f.inv_mu;
             Some(Plan {
@@ -202,8 +219,13 @@ pub(crate) fn plan(f: &Forget, r: f64, trace: f64, gg: f64) -> Option<Plan> {
                 ceiling_active: false,
             })
         }
-        Forgetting::Directional => Some(directional(f, r, trace, gg)),
+        Forgetting::Directional => Some(directional(f, r, trace, finite(gg())?)),
     }
+}
+
+#[inline]
+fn finite(x: f64) -> Option<f64> {
+    (nan_unless_finite(x) == 0.0).then_some(x)
 }
 
 /// Trace ceiling: an exact RLS step with the forgetting factor

@@ -19,7 +19,7 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1};
 
 use crate::estimator::form::FormOps;
 use crate::estimator::{CovarianceForm, OutputShape, Rls};
-use crate::linalg::Plan;
+use crate::linalg::{nan_unless_finite, Plan};
 
 /// P(k) = U D Uᵀ (U unit upper triangular, D diagonal positive), propagated
 /// by Bierman's measurement update. Cost per update: about 1.5 p²
@@ -39,6 +39,8 @@ where
     v: OVector<f64, D>,
     g: OVector<f64, D>,
     b: OVector<f64, D>,
+    /// gᵀg of the last gain.
+    gg: f64,
 }
 
 impl<D: Dim> UdFactors<D>
@@ -131,11 +133,12 @@ where
             v: z.clone(),
             g: z.clone(),
             b: z,
+            gg: 0.0,
         }
     }
 
     #[inline]
-    fn gain(&mut self, phi: &[f64]) -> (f64, f64, f64) {
+    fn gain(&mut self, phi: &[f64]) -> (f64, f64) {
         let n = self.d.len();
         // f = Uᵀφ, v = D f, r = fᵀv = φᵀPφ.
         let mut r = 0.0;
@@ -158,7 +161,13 @@ where
             self.g[i] = s;
             gg += s * s;
         }
-        (r, gg, self.trace_of())
+        self.gg = gg;
+        (r, self.trace_of())
+    }
+
+    #[inline]
+    fn gg(&self) -> f64 {
+        self.gg
     }
 
     #[inline]
@@ -169,8 +178,9 @@ where
     #[inline]
     fn precheck(&mut self, pl: &Plan, step_bound: f64) -> bool {
         // D only shrinks in the Bierman sweep, then is scaled; Agee–Turner
-        // adds at most extra·gᵢ².
-        let mut ok = true;
+        // adds at most extra·gᵢ². gᵀg is checked here because the plan only
+        // looks at it when the ceiling could be active.
+        let mut ok = nan_unless_finite(self.gg) == 0.0;
         for (&di, &gi) in self.d.iter().zip(self.g.iter()) {
             let grow = di * pl.scale + pl.extra * gi * gi;
             ok &= grow.is_finite() && di > 0.0 && (step_bound * gi).is_finite();

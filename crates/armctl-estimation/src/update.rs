@@ -1,13 +1,15 @@
 //! The one update path of every recursive estimator (each form, size and
 //! output shape): Koivo–Guo (11)–(12) with the guards, in the order
 //!
-//! 1. lengths (typed error), non-finite φ or y (skip, state untouched);
+//! 1. lengths (typed error);
 //! 2. a-priori residuals e = y − Θ̂ᵀφ (the bracket of (11));
 //! 3. g = P(k−1)φ, r = φᵀg (form kernel), the shared scalar plan of the
 //!    forgetting step (`linalg::plan`: exponential, trace ceiling,
 //!    directional);
 //! 4. a pre-check of everything that could overflow, before state is
-//!    touched (a refused sample leaves Θ̂ and P exactly as they were);
+//!    touched (a refused sample leaves Θ̂ and P exactly as they were); a
+//!    refused sample with non-finite φ or y is a skip, any other a numerical
+//!    breakdown;
 //! 5. commit: P(k) (form kernel), Θ̂ += P(k)φ eᵀ with P(k)φ = kscale · g;
 //! 6. projection, a-posteriori residuals, counters, covariance resetting,
 //!    the report.
@@ -34,8 +36,7 @@ where
     /// One update with the estimator's own forgetting.
     #[inline]
     pub(crate) fn step(&mut self, phi: &[f64], y: &[f64]) -> Result<UpdateStatus, EstimationError> {
-        let forget = self.core.forget;
-        self.step_with(phi, y, &forget)
+        self.step_with(phi, y, self.core.forget)
     }
 
     /// One update with the forgetting constants `forget`.
@@ -43,28 +44,30 @@ where
         &mut self,
         phi: &[f64],
         y: &[f64],
-        forget: &Forget,
+        forget: Forget,
     ) -> Result<UpdateStatus, EstimationError> {
         let n = self.theta.nrows();
         check_len("regressor", n, phi.len())?;
         check_len("targets", self.theta.ncols(), y.len())?;
-        if let Some(index) = first_non_finite(phi) {
-            return Ok(self.skip(SkipReason::NonFiniteRegressor { index }));
-        }
-        if let Some(output) = first_non_finite(y) {
-            return Ok(self.skip(SkipReason::NonFiniteTarget { output }));
-        }
 
+        // Non-finite input is not tested up front: it cannot get past the
+        // checks every sample needs anyway. A non-finite φⱼ makes gⱼ and
+        // r = φᵀPφ non-finite (Pⱼⱼ > 0), which `plan` refuses; a non-finite
+        // yᵢ makes eᵢ non-finite, which the pre-check of the θ̂ steps refuses.
+        // Only a refused sample is classified (`refuse`), before any state
+        // is touched, so skips are reported exactly as an up-front test would.
+        //
         // A-priori residuals; the largest magnitude bounds every θ̂ step
-        // (NaN propagates, so an overflowing prediction is refused below).
+        // (NaN propagates).
         let emax = residuals(self.prior.as_mut_slice(), self.theta.as_slice(), phi, y);
 
-        let (r, gg, trace) = self.form.gain(phi);
-        let Some(pl) = plan(forget, r, trace, gg) else {
-            return Ok(self.breakdown());
+        let (r, trace) = self.form.gain(phi);
+        let form = &self.form;
+        let Some(pl) = plan(&forget, r, trace, || form.gg()) else {
+            return Ok(self.refuse(phi, y));
         };
         if !self.form.precheck(&pl, pl.kscale * emax) {
-            return Ok(self.breakdown());
+            return Ok(self.refuse(phi, y));
         }
         let broken = self.form.commit(&pl);
         let g = self.form.g();
@@ -91,8 +94,12 @@ where
 
         let stats = &mut self.core.stats;
         stats.applied += 1;
-        stats.ceiling_hits += pl.ceiling_active as u64;
-        stats.projections += projected as u64;
+        if pl.ceiling_active {
+            stats.ceiling_hits += 1;
+        }
+        if projected {
+            stats.projections += 1;
+        }
         let form = &self.form;
         let reset = self.core.wants_reset(emax, || form.trace());
         if reset {
@@ -112,14 +119,25 @@ where
         Ok(UpdateStatus::Applied)
     }
 
-    fn skip(&mut self, reason: SkipReason) -> UpdateStatus {
+    /// A sample the checks refused, before any state was touched: skipped
+    /// for non-finite input (the first non-finite φⱼ, else the first
+    /// non-finite yᵢ), otherwise a numerical breakdown.
+    #[cold]
+    #[inline(never)]
+    fn refuse(&mut self, phi: &[f64], y: &[f64]) -> UpdateStatus {
+        let reason = if let Some(index) = first_non_finite(phi) {
+            SkipReason::NonFiniteRegressor { index }
+        } else if let Some(output) = first_non_finite(y) {
+            SkipReason::NonFiniteTarget { output }
+        } else {
+            return self.breakdown();
+        };
         self.core.skip(reason);
         UpdateStatus::Skipped(reason)
     }
 
-    /// A refused sample: counted, reported, and P reset to P(0) if the
+    /// A numerical breakdown: counted, reported, and P reset to P(0) if the
     /// policy says so; Θ̂ is untouched.
-    #[cold]
     fn breakdown(&mut self) -> UpdateStatus {
         self.core.stats.breakdowns += 1;
         let mut rep = UpdateReport::skipped(SkipReason::NumericalBreakdown, self.core.mu);

@@ -1,0 +1,139 @@
+//! Instruction-count driver for the estimator updates: the work of
+//! `benches/rls.rs` (same data, same estimators, same peers), without
+//! criterion, so `valgrind --tool=callgrind` can count it. Load-independent,
+//! unlike wall-clock time on a shared machine.
+//!
+//! ```text
+//! cargo bench -p armctl-estimation --bench rls_count --no-run   # prints the binary
+//! valgrind --tool=callgrind --callgrind-out-file=/dev/null BINARY CASE CALLS
+//! ```
+//!
+//! Instructions per update = (Ir at CALLS − Ir at 0 calls) / CALLS. `CASE` is
+//! one of `peer`, `block_peer` or a case name of `rls.rs` (`fixed_cov_default`,
+//! `structured_fixed_cov`, …); `list` prints them. Run without arguments (as
+//! `cargo bench` does) it runs every case briefly and checks that each one
+//! applied its updates.
+
+mod common;
+
+use std::hint::black_box;
+
+use armctl_estimation::{MultiOutputEstimator, RecursiveEstimator};
+use common::{block_data, data, Textbook, TextbookBlock, RING, TH0};
+use nalgebra::SVector;
+
+fn run_siso<E: RecursiveEstimator>(mut est: E, calls: usize) {
+    let (phi, y) = data(4, 1);
+    for i in 0..calls {
+        let k = (i + 1) % RING;
+        let s = est.update(black_box(&phi[4 * k..4 * k + 4]), y[k]).unwrap();
+        assert!(s.is_applied());
+        black_box(&est);
+    }
+}
+
+fn run_block<E: MultiOutputEstimator>(mut est: E, calls: usize) {
+    let (phi, y) = block_data();
+    for i in 0..calls {
+        let k = (i + 1) % RING;
+        let s = est
+            .update(black_box(&phi[19 * k..19 * k + 19]), &y[6 * k..6 * k + 6])
+            .unwrap();
+        assert!(s.is_applied());
+        black_box(&est);
+    }
+}
+
+fn run_peer(calls: usize) {
+    let (phi, y) = data(4, 1);
+    let mut peer = Textbook::<4>::new(TH0, 1e4, 0.95);
+    for i in 0..calls {
+        let k = (i + 1) % RING;
+        peer.update(
+            SVector::from_column_slice(black_box(&phi[4 * k..4 * k + 4])),
+            y[k],
+        );
+        black_box(&peer.theta);
+    }
+}
+
+fn run_block_peer(calls: usize) {
+    let (phi, y) = block_data();
+    let mut peer = TextbookBlock::new();
+    for i in 0..calls {
+        let k = (i + 1) % RING;
+        peer.update(black_box(&phi[19 * k..19 * k + 19]), &y[6 * k..6 * k + 6]);
+        black_box(&peer.est);
+    }
+}
+
+/// Runs `case` for `calls` updates; false if there is no such case.
+fn run(case: &str, calls: usize) -> bool {
+    let mut found = false;
+    match case {
+        "peer" => {
+            return {
+                run_peer(calls);
+                true
+            }
+        }
+        "block_peer" => {
+            return {
+                run_block_peer(calls);
+                true
+            }
+        }
+        _ => {}
+    }
+    macro_rules! siso {
+        ($name:expr, $est:expr) => {
+            if $name == case || case == "list" {
+                if case == "list" {
+                    println!("{}", $name);
+                } else {
+                    run_siso($est, calls);
+                }
+                found = true;
+            }
+        };
+    }
+    macro_rules! block {
+        ($name:expr, $est:expr) => {
+            if $name == case || case == "list" {
+                if case == "list" {
+                    println!("{}", $name);
+                } else {
+                    run_block($est, calls);
+                }
+                found = true;
+            }
+        };
+    }
+    siso_cases!(siso);
+    block_cases!(block);
+    found
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with("--"))
+        .collect();
+    match args.as_slice() {
+        [case, calls] => {
+            let calls: usize = calls.parse().expect("CALLS must be a whole number");
+            assert!(run(case, calls), "unknown case {case:?} (try `list`)");
+        }
+        [case] if case == "list" => {
+            println!("peer\nblock_peer");
+            run("list", 0);
+        }
+        [] => {
+            // `cargo bench` runs every bench target: a quick smoke run.
+            for case in ["peer", "block_peer", "fixed_cov_default", "structured_fixed_cov"] {
+                assert!(run(case, 100));
+            }
+        }
+        _ => panic!("usage: rls_count CASE CALLS | rls_count list"),
+    }
+}
