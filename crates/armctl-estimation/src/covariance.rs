@@ -15,7 +15,7 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1};
 
 use crate::estimator::form::FormOps;
 use crate::estimator::{CovarianceForm, OutputShape, Rls};
-use crate::linalg::{nan_unless_finite, Plan};
+use crate::linalg::{abs, nan_unless_finite, Plan};
 
 /// P(k) stored as a full, exactly symmetric matrix. Cost per update:
 /// p² multiply–adds for g = Pφ and p² for the rank-one update.
@@ -91,20 +91,22 @@ where
         let g = self.g.as_slice();
         rank_one(new.as_mut_slice(), old.as_slice(), g, pl.scale, pl.coef);
         // Every new diagonal entry positive (false for NaN) and their sum
-        // finite ⇔ every entry positive and finite and the trace finite; one
-        // comparison covers every θ̂ increment bound·gᵢ.
+        // finite ⇔ every entry positive and finite and the trace finite.
+        // bound·gᵢ is finite for every i ⇔ bound·max|gᵢ| is (rounding is
+        // monotone; g is finite here, else r was and the plan refused).
         let n = g.len();
         let new = new.as_slice();
-        let (mut new_trace, mut steps) = (0.0, 0.0);
+        let (mut new_trace, mut gmax) = (0.0, 0.0);
         let mut positive = true;
         for (i, &gi) in g.iter().enumerate() {
             let dii = new[i * (n + 1)];
             positive &= dii > 0.0;
             new_trace += dii;
-            steps += nan_unless_finite(step_bound * gi);
+            let a = abs(gi);
+            gmax = if a > gmax { a } else { gmax };
         }
         self.pending_trace = new_trace;
-        positive & (nan_unless_finite(new_trace) == 0.0) & (steps == 0.0)
+        positive & (nan_unless_finite(new_trace) + nan_unless_finite(step_bound * gmax) == 0.0)
     }
 
     #[inline]

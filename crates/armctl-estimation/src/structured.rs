@@ -202,21 +202,28 @@ impl<E: RecursiveEstimator> MultiOutputEstimator for StructuredRls<E> {
     }
 
     fn update(&mut self, phi: &[f64], y: &[f64]) -> Result<UpdateStatus, EstimationError> {
-        let m = self.estimators.len();
-        check_len("regressor", self.n_regressors, phi.len())?;
+        let (p, m) = (self.n_regressors, self.estimators.len());
+        check_len("regressor", p, phi.len())?;
         check_len("targets", m, y.len())?;
         let mut overall = UpdateStatus::Applied;
-        for i in 0..m {
-            let sel = &self.selections[i];
+        let outputs = self
+            .estimators
+            .iter_mut()
+            .zip(&self.selections)
+            .zip(self.theta.chunks_exact_mut(p))
+            .zip(y.iter().zip(self.status.iter_mut()));
+        for (i, (((est, sel), column), (&yi, last))) in outputs.enumerate() {
             let sub = &mut self.sub[..sel.len()];
             for (s, &j) in sub.iter_mut().zip(sel) {
                 *s = phi[j];
             }
             // Report indices in the full φ and the output's own index, not
             // the subset's.
-            let status = match self.estimators[i].update(sub, y[i])? {
+            let status = match est.update(sub, yi)? {
                 UpdateStatus::Applied => {
-                    self.scatter(i);
+                    for (&j, &t) in sel.iter().zip(est.parameters()) {
+                        column[j] = t;
+                    }
                     UpdateStatus::Applied
                 }
                 UpdateStatus::Skipped(SkipReason::NonFiniteRegressor { index }) => {
@@ -227,7 +234,7 @@ impl<E: RecursiveEstimator> MultiOutputEstimator for StructuredRls<E> {
                 }
                 skipped => skipped,
             };
-            self.status[i] = status;
+            *last = status;
             if overall == UpdateStatus::Applied {
                 overall = status;
             }
