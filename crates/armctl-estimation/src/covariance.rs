@@ -132,26 +132,29 @@ where
     }
 }
 
-/// g = P φ for a symmetric column-major P (n × n, n = `g.len()`); returns
-/// r = φᵀg. Column by column, g = Σⱼ P[:, j] φⱼ: lane i accumulates
-/// 0 + Pᵢ₀φ₀ + Pᵢ₁φ₁ + … in the same order as the dot product of row i (P is
+/// g = P φ for a symmetric column-major P (n × n, n = `g.len()` ≥ 1);
+/// returns r = φᵀg. Column by column, g = Σⱼ P[:, j] φⱼ: lane i accumulates
+/// Pᵢ₀φ₀ + Pᵢ₁φ₁ + … in the same order as the dot product of row i (P is
 /// bit-exactly symmetric), and the lanes are independent, so it vectorises
 /// without reassociating anything. Slices in, so the compiler knows `g`
-/// does not alias `p`.
+/// does not alias `p`. Sums start from their first term, not from +0 (see
+/// [`dot`](crate::linalg::dot)): two additions fewer on the chain
+/// P(k−1) → g → r → 1/(μ + r) → P(k) that bounds the update's latency.
 #[inline]
 fn sym_matvec(g: &mut [f64], p: &[f64], phi: &[f64]) -> f64 {
     let n = g.len();
     let (first, rest) = p.split_at(n);
     let f0 = phi[0];
     for (gi, &pi0) in g.iter_mut().zip(first) {
-        *gi = 0.0 + pi0 * f0;
+        *gi = pi0 * f0;
     }
     for (col, &fj) in rest.chunks_exact(n).zip(&phi[1..]) {
         for (gi, &pij) in g.iter_mut().zip(col) {
             *gi += pij * fj;
         }
     }
-    g.iter().zip(phi).fold(0.0, |r, (&gi, &fi)| r + fi * gi)
+    let r0 = phi[0] * g[0];
+    g[1..].iter().zip(&phi[1..]).fold(r0, |r, (&gi, &fi)| r + fi * gi)
 }
 
 /// dst = scale · src − coef · g gᵀ (Koivo–Guo (12) in rank-one form), column

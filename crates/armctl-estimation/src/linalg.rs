@@ -29,10 +29,18 @@ pub(crate) fn nan_unless_finite(x: f64) -> f64 {
     x - x
 }
 
-/// a · b over equal-length slices.
+/// a · b over equal-length slices, summed in index order from the first
+/// product (0 for empty slices). Starting from the first product rather than
+/// from +0 gives the same number except for the sign of an exactly-zero sum
+/// whose every product is −0 (then −0, the IEEE sum of the terms, rather
+/// than +0): no nonzero value anywhere downstream can differ.
 #[inline]
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).fold(0.0, |s, (x, y)| s + x * y)
+    let mut terms = a.iter().zip(b);
+    match terms.next() {
+        Some((x, y)) => terms.fold(x * y, |s, (x, y)| s + x * y),
+        None => 0.0,
+    }
 }
 
 /// Index of the first non-finite entry.

@@ -6,7 +6,9 @@
 //! trace ceiling, resets (periodic, trace floor, residual, on breakdown),
 //! projection, non-finite regressors and targets, zero excitation and the
 //! overflow of the unguarded update. Single output (fixed and dynamic size)
-//! and shared-P multi-output.
+//! and shared-P multi-output. (The only possible difference, none of these
+//! runs meets it: the optimised sums start from their first term instead of
+//! +0, so a sum whose every term is −0 is −0 rather than +0.)
 
 // The reference is written the way the equations read, index loops and all.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
