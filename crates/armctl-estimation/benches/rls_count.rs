@@ -13,6 +13,12 @@
 //! `structured_fixed_cov`, …); `list` prints them. Run without arguments (as
 //! `cargo bench` does) it runs every case briefly and checks that each one
 //! applied its updates.
+//!
+//! `BINARY time CASE [BATCHES]` is a development aid for a loaded machine:
+//! the fastest of BATCHES (default 3000) batches of 256 updates, in ns per
+//! update. Preemption only ever adds time, so the minimum is far steadier
+//! than a mean under load; it is not a benchmark (no warm-up statistics, no
+//! peer in the same process) — the reported numbers come from `rls.rs`.
 
 mod common;
 
@@ -22,49 +28,75 @@ use armctl_estimation::{MultiOutputEstimator, RecursiveEstimator};
 use common::{block_data, data, Textbook, TextbookBlock, RING, TH0};
 use nalgebra::SVector;
 
+/// `Some(batches)`: time instead of count (see the module docs).
+static TIME_BATCHES: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+
+/// Runs `step(i)` for `calls` steps, or times it in batches.
+fn drive(calls: usize, mut step: impl FnMut(usize)) {
+    let Some(&batches) = TIME_BATCHES.get() else {
+        (0..calls).for_each(step);
+        return;
+    };
+    const BATCH: usize = 256;
+    let mut best = f64::INFINITY;
+    let mut i = 0;
+    for _ in 0..batches {
+        let t = std::time::Instant::now();
+        for _ in 0..BATCH {
+            step(i);
+            i += 1;
+        }
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    println!(
+        "{:.1} ns/update (fastest of {batches} batches of {BATCH})",
+        best / BATCH as f64 * 1e9
+    );
+}
+
 fn run_siso<E: RecursiveEstimator>(mut est: E, calls: usize) {
     let (phi, y) = data(4, 1);
-    for i in 0..calls {
+    drive(calls, |i| {
         let k = (i + 1) % RING;
         let s = est.update(black_box(&phi[4 * k..4 * k + 4]), y[k]).unwrap();
         assert!(s.is_applied());
         black_box(&est);
-    }
+    });
 }
 
 fn run_block<E: MultiOutputEstimator>(mut est: E, calls: usize) {
     let (phi, y) = block_data();
-    for i in 0..calls {
+    drive(calls, |i| {
         let k = (i + 1) % RING;
         let s = est
             .update(black_box(&phi[19 * k..19 * k + 19]), &y[6 * k..6 * k + 6])
             .unwrap();
         assert!(s.is_applied());
         black_box(&est);
-    }
+    });
 }
 
 fn run_peer(calls: usize) {
     let (phi, y) = data(4, 1);
     let mut peer = Textbook::<4>::new(TH0, 1e4, 0.95);
-    for i in 0..calls {
+    drive(calls, |i| {
         let k = (i + 1) % RING;
         peer.update(
             SVector::from_column_slice(black_box(&phi[4 * k..4 * k + 4])),
             y[k],
         );
         black_box(&peer.theta);
-    }
+    });
 }
 
 fn run_block_peer(calls: usize) {
     let (phi, y) = block_data();
     let mut peer = TextbookBlock::new();
-    for i in 0..calls {
+    drive(calls, |i| {
         let k = (i + 1) % RING;
         peer.update(black_box(&phi[19 * k..19 * k + 19]), &y[6 * k..6 * k + 6]);
         black_box(&peer.est);
-    }
+    });
 }
 
 /// Runs `case` for `calls` updates; false if there is no such case.
@@ -120,6 +152,13 @@ fn main() {
         .filter(|a| !a.starts_with("--"))
         .collect();
     match args.as_slice() {
+        [mode, case, rest @ ..] if mode == "time" => {
+            let batches = rest
+                .first()
+                .map_or(3000, |b| b.parse().expect("BATCHES must be a whole number"));
+            TIME_BATCHES.set(batches).expect("set once");
+            assert!(run(case, 0), "unknown case {case:?} (try `list`)");
+        }
         [case, calls] => {
             let calls: usize = calls.parse().expect("CALLS must be a whole number");
             assert!(run(case, calls), "unknown case {case:?} (try `list`)");
@@ -134,6 +173,6 @@ fn main() {
                 assert!(run(case, 100));
             }
         }
-        _ => panic!("usage: rls_count CASE CALLS | rls_count list"),
+        _ => panic!("usage: rls_count CASE CALLS | rls_count time CASE [BATCHES] | rls_count list"),
     }
 }

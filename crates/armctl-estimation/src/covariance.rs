@@ -15,7 +15,7 @@ use nalgebra::{DefaultAllocator, Dim, OMatrix, OVector, U1};
 
 use crate::estimator::form::FormOps;
 use crate::estimator::{CovarianceForm, OutputShape, Rls};
-use crate::linalg::{abs, nan_unless_finite, Plan};
+use crate::linalg::{nan_unless_finite, Plan};
 
 /// P(k) stored as a full, exactly symmetric matrix. Cost per update:
 /// p² multiply–adds for g = Pφ and p² for the rank-one update.
@@ -91,22 +91,30 @@ where
         let g = self.g.as_slice();
         rank_one(new.as_mut_slice(), old.as_slice(), g, pl.scale, pl.coef);
         // Every new diagonal entry positive (false for NaN) and their sum
-        // finite ⇔ every entry positive and finite and the trace finite.
-        // bound·gᵢ is finite for every i ⇔ bound·max|gᵢ| is (rounding is
-        // monotone; g is finite here, else r was and the plan refused).
+        // finite ⇔ every entry positive and finite and the trace finite;
+        // one comparison covers every θ̂ increment bound·gᵢ (summed in two
+        // independent lanes, so it vectorises).
         let n = g.len();
         let new = new.as_slice();
-        let (mut new_trace, mut gmax) = (0.0, 0.0);
+        let mut new_trace = 0.0;
         let mut positive = true;
-        for (i, &gi) in g.iter().enumerate() {
+        for i in 0..n {
             let dii = new[i * (n + 1)];
             positive &= dii > 0.0;
             new_trace += dii;
-            let a = abs(gi);
-            gmax = if a > gmax { a } else { gmax };
+        }
+        let mut steps = [0.0; 2];
+        let pairs = g.chunks_exact(2);
+        let odd = pairs.remainder();
+        for pair in pairs {
+            steps[0] += nan_unless_finite(step_bound * pair[0]);
+            steps[1] += nan_unless_finite(step_bound * pair[1]);
+        }
+        for &gi in odd {
+            steps[0] += nan_unless_finite(step_bound * gi);
         }
         self.pending_trace = new_trace;
-        positive & (nan_unless_finite(new_trace) + nan_unless_finite(step_bound * gmax) == 0.0)
+        positive & (nan_unless_finite(new_trace) + steps[0] + steps[1] == 0.0)
     }
 
     #[inline]
