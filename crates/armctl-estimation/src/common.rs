@@ -15,6 +15,9 @@ pub(crate) struct Core {
     pub forget: Forget,
     pub stats: EstimatorStats,
     pub last: Option<UpdateReport>,
+    /// Some reset rule looks at applied updates (period, trace floor,
+    /// residual threshold); else `wants_reset` is one branch.
+    reset_rules: bool,
 }
 
 impl Core {
@@ -28,6 +31,9 @@ impl Core {
             forget: Forget::new(guards.forgetting, mu, ceiling),
             stats: EstimatorStats::default(),
             last: None,
+            reset_rules: guards.reset.every.is_some()
+                || guards.reset.trace_below.is_some()
+                || guards.reset.prior_residual_above.is_some(),
         })
     }
 
@@ -43,6 +49,9 @@ impl Core {
     /// trace floor is set.
     #[inline]
     pub fn wants_reset(&self, largest_prior_residual: f64, trace: impl FnOnce() -> f64) -> bool {
+        if !self.reset_rules {
+            return false;
+        }
         let r = &self.guards.reset;
         r.every.is_some_and(|n| self.stats.applied % n == 0)
             || r.prior_residual_above

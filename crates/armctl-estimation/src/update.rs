@@ -155,11 +155,12 @@ where
 /// the largest |eᵢ|, NaN if any eᵢ is NaN.
 #[inline]
 fn residuals(out: &mut [f64], theta: &[f64], phi: &[f64], y: &[f64]) -> f64 {
-    let mut emax = 0.0;
+    let mut emax = f64::NEG_INFINITY;
     for ((e, column), &yi) in out.iter_mut().zip(theta.chunks_exact(phi.len())).zip(y) {
         *e = yi - dot(column, phi);
         let a = abs(*e);
-        if a > emax || a.is_nan() {
+        // The first |e| always replaces −∞; NaN replaces and then stays.
+        if a > emax || a.is_nan() || emax == f64::NEG_INFINITY {
             emax = a;
         }
     }
