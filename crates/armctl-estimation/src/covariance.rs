@@ -76,7 +76,7 @@ where
 
     #[inline]
     fn gg(&self) -> f64 {
-        self.g.iter().fold(0.0, |s, &gi| s + gi * gi)
+        self.g.as_slice().iter().fold(0.0, |s, &gi| s + gi * gi)
     }
 
     #[inline]

@@ -181,7 +181,7 @@ where
         // adds at most extra·gᵢ². gᵀg is checked here because the plan only
         // looks at it when the ceiling could be active.
         let mut ok = nan_unless_finite(self.gg) == 0.0;
-        for (&di, &gi) in self.d.iter().zip(self.g.iter()) {
+        for (&di, &gi) in self.d.as_slice().iter().zip(self.g.as_slice()) {
             let grow = di * pl.scale + pl.extra * gi * gi;
             ok &= grow.is_finite() && di > 0.0 && (step_bound * gi).is_finite();
         }
@@ -193,7 +193,7 @@ where
         if pl.coef != 0.0 || pl.scale != 1.0 {
             self.bierman(pl.alpha0);
             if pl.scale != 1.0 {
-                for dj in self.d.iter_mut() {
+                for dj in self.d.as_mut_slice() {
                     *dj *= pl.scale;
                 }
             }
@@ -201,7 +201,7 @@ where
                 self.agee_turner(pl.extra);
             }
         }
-        let broken = self.d.iter().any(|&dj| !(dj > 0.0) || !dj.is_finite());
+        let broken = self.d.as_slice().iter().any(|&dj| !(dj > 0.0) || !dj.is_finite());
         if broken {
             self.restore();
         }
