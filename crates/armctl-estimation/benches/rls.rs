@@ -24,29 +24,52 @@ use common::{block_data, data, Textbook, TextbookBlock, RING, TH0};
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::SVector;
 
-fn bench_siso<E: RecursiveEstimator>(c: &mut Criterion, name: &str, mut est: E) {
-    let (phi, y) = data(4, 1);
+/// Benchmarks `step(k)` cycling over the data ring.
+fn bench_ring(c: &mut Criterion, name: &str, mut step: impl FnMut(usize)) {
     let mut k = 0;
-    c.bench_function(&format!("siso_p4/{name}"), |b| {
+    c.bench_function(name, |b| {
         b.iter(|| {
             k = (k + 1) % RING;
-            black_box(est.update(black_box(&phi[4 * k..4 * k + 4]), y[k]).unwrap());
-            black_box(&est);
+            step(k);
         })
+    });
+}
+
+fn bench_siso<E: RecursiveEstimator>(c: &mut Criterion, name: &str, mut est: E) {
+    let (phi, y) = data(4, 1);
+    bench_ring(c, &format!("siso_p4/{name}"), |k| {
+        black_box(est.update(black_box(&phi[4 * k..4 * k + 4]), y[k]).unwrap());
+        black_box(&est);
     });
 }
 
 fn siso_peer(c: &mut Criterion, name: &str) {
     let (phi, y) = data(4, 1);
     let mut peer = Textbook::<4>::new(TH0, 1e4, 0.95);
-    let mut k = 0;
-    c.bench_function(&format!("siso_p4/{name}"), |b| {
-        b.iter(|| {
-            k = (k + 1) % RING;
-            let f = SVector::<f64, 4>::from_column_slice(black_box(&phi[4 * k..4 * k + 4]));
-            peer.update(f, y[k]);
-            black_box(&peer.theta);
-        })
+    bench_ring(c, &format!("siso_p4/{name}"), |k| {
+        peer.update(
+            SVector::from_column_slice(black_box(&phi[4 * k..4 * k + 4])),
+            y[k],
+        );
+        black_box(&peer.theta);
+    });
+}
+
+fn bench_block<E: MultiOutputEstimator>(c: &mut Criterion, name: &str, mut est: E) {
+    let (phi, y) = block_data();
+    bench_ring(c, &format!("block_19x6/{name}"), |k| {
+        let targets = &y[6 * k..6 * k + 6];
+        black_box(est.update(black_box(&phi[19 * k..19 * k + 19]), targets).unwrap());
+        black_box(&est);
+    });
+}
+
+fn block_peer(c: &mut Criterion, name: &str) {
+    let (phi, y) = block_data();
+    let mut peer = TextbookBlock::new();
+    bench_ring(c, &format!("block_19x6/{name}"), |k| {
+        peer.update(black_box(&phi[19 * k..19 * k + 19]), &y[6 * k..6 * k + 6]);
+        black_box(&peer.est);
     });
 }
 
@@ -59,34 +82,6 @@ fn siso(c: &mut Criterion) {
     }
     siso_cases!(run);
     siso_peer(c, "textbook_nalgebra_peer_again");
-}
-
-fn bench_block<E: MultiOutputEstimator>(c: &mut Criterion, name: &str, mut est: E) {
-    let (phi, y) = block_data();
-    let mut k = 0;
-    c.bench_function(&format!("block_19x6/{name}"), |b| {
-        b.iter(|| {
-            k = (k + 1) % RING;
-            black_box(
-                est.update(black_box(&phi[19 * k..19 * k + 19]), &y[6 * k..6 * k + 6])
-                    .unwrap(),
-            );
-            black_box(&est);
-        })
-    });
-}
-
-fn block_peer(c: &mut Criterion, name: &str) {
-    let (phi, y) = block_data();
-    let mut peer = TextbookBlock::new();
-    let mut k = 0;
-    c.bench_function(&format!("block_19x6/{name}"), |b| {
-        b.iter(|| {
-            k = (k + 1) % RING;
-            peer.update(black_box(&phi[19 * k..19 * k + 19]), &y[6 * k..6 * k + 6]);
-            black_box(&peer.est);
-        })
-    });
 }
 
 fn block(c: &mut Criterion) {

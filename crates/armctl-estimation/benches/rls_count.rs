@@ -101,43 +101,32 @@ fn run_block_peer(calls: usize) {
 
 /// Runs `case` for `calls` updates; false if there is no such case.
 fn run(case: &str, calls: usize) -> bool {
-    let mut found = false;
     match case {
-        "peer" => {
-            return {
-                run_peer(calls);
-                true
-            }
-        }
-        "block_peer" => {
-            return {
-                run_block_peer(calls);
-                true
-            }
-        }
+        "peer" => run_peer(calls),
+        "block_peer" => run_block_peer(calls),
         _ => {}
     }
+    let mut found = matches!(case, "peer" | "block_peer");
+    // Whether `name` is the case asked for (or `list` prints it).
+    let mut pick = |name: &str| {
+        if case == "list" {
+            println!("{name}");
+        }
+        let hit = name == case;
+        found |= hit;
+        hit
+    };
     macro_rules! siso {
         ($name:expr, $est:expr) => {
-            if $name == case || case == "list" {
-                if case == "list" {
-                    println!("{}", $name);
-                } else {
-                    run_siso($est, calls);
-                }
-                found = true;
+            if pick($name) {
+                run_siso($est, calls)
             }
         };
     }
     macro_rules! block {
         ($name:expr, $est:expr) => {
-            if $name == case || case == "list" {
-                if case == "list" {
-                    println!("{}", $name);
-                } else {
-                    run_block($est, calls);
-                }
-                found = true;
+            if pick($name) {
+                run_block($est, calls)
             }
         };
     }
