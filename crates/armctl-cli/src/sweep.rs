@@ -14,7 +14,7 @@ use std::path::PathBuf;
 use std::sync::Mutex;
 
 use armctl_scenario::sweep::{self, Job};
-use armctl_scenario::{self as scenario, Summary};
+use armctl_scenario::{self as scenario, error_chain, Builder, ProgressBar, Summary};
 use rayon::prelude::*;
 
 use crate::io::Messages;
@@ -69,7 +69,7 @@ pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
         OutDir::prepare(&args.out, args.force)?
     };
     let sets = crate::run::parse_sets(&args.sets)?;
-    let mut jobs = sweep::jobs_from_files(&args.files).map_err(CliError::input)?;
+    let mut jobs = sweep::jobs_from_files(&args.files).map_err(|e| CliError::input(error_chain(&e)))?;
     if jobs.is_empty() {
         return Err(CliError::input("the sweep has no runs"));
     }
@@ -103,25 +103,21 @@ pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
         .append(true)
         .open(&table_path)
         .map_err(|e| CliError::io(table_path.display(), e))?;
-    let sink = Mutex::new((
-        file,
-        0usize,
-        crate::run::ProgressBar::new("sweep", msg.progress()),
-    ));
-    let total = todo.len();
+    let sink = Mutex::new(file);
+    let bar = ProgressBar::new("sweep", todo.len(), msg.progress());
+    let builder = Builder::new();
     let run_one = |k: usize| -> (usize, Result<Summary, String>) {
         let job = &jobs[k];
-        let result = run_job(job);
+        bar.start(&job.label);
+        let result = run_job(&builder, job);
         let row = columns.row(k, job, &result);
-        if let Ok(mut g) = sink.lock() {
-            let (f, n, bar) = &mut *g;
+        if let Ok(mut f) = sink.lock() {
             // A row that cannot be appended is reported; the sweep goes on.
             if let Err(e) = f.write_all(row.as_bytes()).and_then(|()| f.flush()) {
                 msg.warning(format!("{}: cannot append run {k}: {e}", table_path.display()));
             }
-            *n += 1;
-            bar.draw(*n, total);
         }
+        bar.finish(&job.label, matches!(&result, Ok(s) if s.error.is_none()));
         match &result {
             Err(e) => msg.warning(format!("run {k} `{}` is invalid: {e}", job.label)),
             Ok(s) => {
@@ -141,6 +137,7 @@ pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
         None => todo.par_iter().map(|&k| run_one(k)).collect(),
     };
     drop(sink);
+    bar.close();
 
     // The table, sorted by grid index (rows of earlier, resumed runs included).
     let text = std::fs::read_to_string(&table_path).map_err(|e| CliError::io(table_path.display(), e))?;
@@ -200,22 +197,22 @@ pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
 }
 
 /// One run: the scenario with the job's overrides, summary named by its label.
-fn run_job(job: &Job) -> Result<Summary, String> {
+fn run_job(builder: &Builder, job: &Job) -> Result<Summary, String> {
     scenario::load_with_overrides(&job.path, &job.overrides)
-        .and_then(|l| scenario::run(&l))
+        .and_then(|l| builder.run(&l))
         .map(|o| {
             let mut s = o.summary;
             s.name = job.label.clone();
             s
         })
-        .map_err(|e| e.to_string())
+        .map_err(|e| error_chain(&e))
 }
 
 /// The joint count of a job's robot (0 when its scenario does not load:
 /// that run's row is `invalid` anyway).
 fn joint_count(job: &Job) -> usize {
     scenario::load_with_overrides(&job.path, &job.overrides)
-        .and_then(|l| scenario::build::robot_model(&l))
+        .and_then(|l| scenario::robot_model(&l))
         .map_or(0, |m| m.nv())
 }
 

@@ -85,7 +85,7 @@ impl Columns {
         }
         match result {
             Ok(s) => {
-                r.push(s.status.clone());
+                r.push(s.status.to_string());
                 r.push(field(s.error.as_deref().unwrap_or("")));
                 let a = &s.all;
                 r.push(s.samples.to_string());

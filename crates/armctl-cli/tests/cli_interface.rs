@@ -346,7 +346,20 @@ fn built_in_robots_work_from_a_copied_binary() {
     let d = tmp("installed");
     let bin = d.join("armctl");
     std::fs::copy(env!("CARGO_BIN_EXE_armctl"), &bin).unwrap();
-    let run = |args: &[&str]| Command::new(&bin).args(args).current_dir(&d).output().unwrap();
+    // Another test thread forking while the copy was open for writing holds
+    // the file open in its child for an instant: exec then fails with
+    // ETXTBSY ("text file busy"), which is the test's race, not armctl's.
+    let run = |args: &[&str]| {
+        for _ in 0..50 {
+            match Command::new(&bin).args(args).current_dir(&d).output() {
+                Err(e) if e.kind() == std::io::ErrorKind::ExecutableFileBusy => {
+                    std::thread::sleep(std::time::Duration::from_millis(100))
+                }
+                r => return r.unwrap(),
+            }
+        }
+        panic!("{}: still busy after 5 s", bin.display())
+    };
     for robot in ["ur5", "panda", "puma560", "stanford", "li_han_3dof", "planar_2r"] {
         let o = run(&["inspect", "--model", robot]);
         assert_eq!(o.status.code(), Some(0), "{robot}: {}", stderr(&o));
