@@ -12,21 +12,18 @@
 // Index loops over joints read like the equations they implement.
 #![allow(clippy::needless_range_loop)]
 
-pub mod adapter;
 pub mod drive;
 pub mod error;
 pub mod ik;
 pub mod integrator;
 pub mod log;
 pub mod metrics;
-pub mod perturb;
 pub mod plant;
 pub mod reference;
 pub mod rng;
 pub mod runner;
-pub mod units;
 
-pub use drive::{DcMotor, JointDrive, ReflectedMotor};
+pub use drive::JointDrive;
 pub use error::SimError;
 pub use integrator::Integrator;
 pub use log::Log;
