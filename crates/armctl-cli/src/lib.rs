@@ -20,7 +20,6 @@ mod run;
 pub mod states;
 mod sweep;
 mod sweep_merge;
-mod table;
 
 pub use error::CliError;
 

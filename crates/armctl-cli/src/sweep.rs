@@ -5,7 +5,7 @@
 //! `--resume` runs only what is missing; at the end the table is rewritten
 //! sorted by grid index. `--shard I/N` runs a deterministic slice of the grid
 //! (`armctl sweep-merge` joins the shards' tables); `--seed S` gives run `k`
-//! the seed `table::run_seed(S, k)`, the same in any shard. Failed runs are
+//! the seed `armctl_scenario::sweep::table::run_seed(S, k)`, the same in any shard. Failed runs are
 //! reported on stderr with their reason as they finish. Exit status 3 if a
 //! run's scenario is invalid, 4 if a run failed while running (`docs/cli.md`).
 
@@ -13,13 +13,13 @@ use std::io::Write as _;
 use std::path::PathBuf;
 use std::sync::Mutex;
 
+use armctl_scenario::sweep::table::{self, Columns};
 use armctl_scenario::sweep::{self, Job};
 use armctl_scenario::{self as scenario, error_chain, Builder, ProgressBar, Summary};
 use rayon::prelude::*;
 
 use crate::io::Messages;
 use crate::outdir::OutDir;
-use crate::table::{self, Columns};
 use crate::CliError;
 
 const TABLE: &str = "summary.csv";
@@ -110,7 +110,7 @@ pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
         let job = &jobs[k];
         bar.start(&job.label);
         let result = run_job(&builder, job);
-        let row = columns.row(k, job, &result);
+        let row = columns.row(k, job, result.as_ref().map_err(String::as_str));
         if let Ok(mut f) = sink.lock() {
             // A row that cannot be appended is reported; the sweep goes on.
             if let Err(e) = f.write_all(row.as_bytes()).and_then(|()| f.flush()) {
@@ -141,7 +141,8 @@ pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
 
     // The table, sorted by grid index (rows of earlier, resumed runs included).
     let text = std::fs::read_to_string(&table_path).map_err(|e| CliError::io(table_path.display(), e))?;
-    let sorted = table::merge(&[(table_path.display().to_string(), text)])?;
+    let sorted = table::merge(&[(table_path.display().to_string(), text)])
+        .map_err(|e| CliError::input(e.to_string()))?;
     let mut t = out.create(TABLE)?;
     t.write_str(&sorted)?;
     out.commit(TABLE, t)?;

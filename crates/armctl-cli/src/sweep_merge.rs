@@ -32,7 +32,7 @@ pub fn main(args: SweepMergeArgs) -> Result<(), CliError> {
             .map_err(|e| CliError::io(p.display(), format!("cannot read: {e}")))?;
         tables.push((p.display().to_string(), text));
     }
-    let merged = crate::table::merge(&tables)?;
+    let merged = armctl_scenario::sweep::table::merge(&tables).map_err(|e| CliError::input(e.to_string()))?;
     let out = OutDir::prepare(&args.out, args.force)?;
     let mut t = out.create("summary.csv")?;
     t.write_str(&merged)?;

@@ -23,6 +23,8 @@ use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+pub mod table;
+
 /// One run of a sweep.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Job {
@@ -190,53 +192,52 @@ pub fn run_jobs(builder: &Builder, jobs: &[Job], progress: Option<&crate::Progre
         .collect()
 }
 
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
-fn list(v: &[f64]) -> String {
-    v.iter().map(|x| format!("{x:.6e}")).collect::<Vec<_>>().join(";")
-}
-
-/// The summary table: one CSV row per job.
+/// The tidy summary table of finished jobs ([`table`]): one column per
+/// overridden key and per metric, per-joint metrics as `name[j]` columns,
+/// rows in `rows`' order indexed from 0.
 pub fn table_csv(rows: &[SweepRow]) -> String {
-    let mut out = String::from(
-        "name,status,error,samples,rms_hand_error_m,max_hand_error_m,final_hand_error_m,rms_error_revolute_rad,\
-         max_error_revolute_rad,saturated_fraction,actuator_work_j,max_error_per_joint,rms_error_first_half_per_joint,\
-         rms_error_second_half_per_joint\n",
-    );
-    for r in rows {
-        match &r.result {
-            Ok(s) => {
-                let a = &s.all;
-                out.push_str(&format!(
-                    "{},{},{},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6},{:.6e},{},{},{}\n",
-                    csv_field(&s.name),
-                    s.status,
-                    csv_field(s.error.as_deref().unwrap_or("")),
-                    s.samples,
-                    a.rms_hand_error_m,
-                    a.max_hand_error_m,
-                    a.final_hand_error_m,
-                    a.rms_error_revolute_rad,
-                    a.max_error_revolute_rad,
-                    a.saturated_fraction,
-                    a.actuator_work_j,
-                    list(&a.max_error_per_joint),
-                    list(&s.first_half.rms_error_per_joint),
-                    list(&s.second_half.rms_error_per_joint),
-                ));
-            }
-            Err(e) => out.push_str(&format!(
-                "{},invalid,{},0,,,,,,,,,,\n",
-                csv_field(&r.job.label),
-                csv_field(&crate::error_chain(e))
-            )),
-        }
+    let jobs: Vec<Job> = rows.iter().map(|r| r.job.clone()).collect();
+    let joints: Vec<usize> = rows
+        .iter()
+        .map(|r| r.result.as_ref().map_or(0, |s| s.all.max_error_per_joint.len()))
+        .collect();
+    let columns = table::Columns::of(&jobs, &joints);
+    let mut out = columns.header();
+    for (k, r) in rows.iter().enumerate() {
+        let error = r.result.as_ref().err().map(|e| crate::error_chain(e));
+        let result = match &r.result {
+            Ok(s) => Ok(s),
+            Err(_) => Err(error.as_deref().unwrap_or_default()),
+        };
+        out.push_str(&columns.row(k, &r.job, result));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table_csv_is_tidy_and_keeps_invalid_runs() {
+        let job = Job {
+            label: "x".into(),
+            path: PathBuf::from("no-such-scenario.toml"),
+            overrides: vec![("plant.payload_lb".into(), toml::Value::Float(2.0))],
+        };
+        let result = load_with_overrides(&job.path, &job.overrides)
+            .and_then(|l| Builder::new().run(&l))
+            .map(|o| o.summary);
+        let text = table_csv(&[SweepRow { job, result }]);
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        assert_eq!(
+            &header[..5],
+            ["index", "name", "plant.payload_lb", "status", "error"]
+        );
+        let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+        assert_eq!(&row[..4], ["0", "x", "2.0", "invalid"]);
+        assert!(row[4].contains("no-such-scenario.toml"), "{}", row[4]);
+        assert_eq!(row.len(), header.len());
+    }
 }

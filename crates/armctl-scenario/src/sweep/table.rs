@@ -1,4 +1,5 @@
-//! The tidy `summary.csv` of `armctl sweep`: one row per run, one column per
+//! The tidy summary table of a sweep (`armctl sweep`'s `summary.csv`): one
+//! row per run, one column per
 //! swept parameter and per metric, per-joint metrics as `name[j]` columns
 //! (joints from 0), `status` and `error`. Numbers are written in Rust's
 //! shortest round-trip form, so equal runs give equal bytes — what makes a
@@ -6,10 +7,8 @@
 //! `index`, is the run's position in the sweep's grid; shards and merges
 //! sort by it.
 
-use armctl_scenario::sweep::Job;
-use armctl_scenario::Summary;
-
-use crate::CliError;
+use super::Job;
+use crate::Summary;
 
 /// Whole-run scalar metrics, in column order.
 const SCALARS: &[&str] = &[
@@ -70,8 +69,9 @@ impl Columns {
         h.join(",") + "\n"
     }
 
-    /// The row of run `index` (with newline).
-    pub fn row(&self, index: usize, job: &Job, result: &Result<Summary, String>) -> String {
+    /// The row of run `index` (with newline): its summary, or why it could
+    /// not be loaded or built (status `invalid`).
+    pub fn row(&self, index: usize, job: &Job, result: Result<&Summary, &str>) -> String {
         let mut r = vec![index.to_string(), field(&job.label)];
         for p in &self.params {
             let v = job
@@ -187,33 +187,71 @@ pub fn run_seed(sweep_seed: u64, index: usize) -> u64 {
     (z ^ (z >> 31)) >> 1
 }
 
-/// Joins shard tables: equal headers required, rows sorted by index, each
-/// index at most once.
-pub fn merge(tables: &[(String, String)]) -> Result<String, CliError> {
+/// Why shard tables cannot be joined ([`merge`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MergeError {
+    /// A table has not even a header line.
+    #[error("{table}: empty table")]
+    Empty {
+        /// The table's name (its file).
+        table: String,
+    },
+    /// A table's header differs from the first table's.
+    #[error("{table}: its columns differ from {first}'s: not shards of one sweep")]
+    Columns {
+        /// The table.
+        table: String,
+        /// The first table, whose header the others must have.
+        first: String,
+    },
+    /// A row does not start with a run index.
+    #[error("{table}:{line}: no run index")]
+    NoIndex {
+        /// The table.
+        table: String,
+        /// 1-based line.
+        line: usize,
+    },
+    /// Two rows have the same run index.
+    #[error("run {index} appears in two shards")]
+    Duplicate {
+        /// The grid index.
+        index: usize,
+    },
+}
+
+/// Joins shard tables `(name, text)`: equal headers required, rows sorted
+/// by index, each index at most once.
+pub fn merge(tables: &[(String, String)]) -> Result<String, MergeError> {
     let mut header: Option<(&str, &str)> = None;
     let mut rows: Vec<(usize, &str)> = Vec::new();
     for (name, text) in tables {
         let mut lines = text.lines();
         let h = lines
             .next()
-            .ok_or_else(|| CliError::input(format!("{name}: empty table")))?;
+            .ok_or_else(|| MergeError::Empty { table: name.clone() })?;
         match header {
             None => header = Some((name, h)),
             Some((first, h0)) if h0 != h => {
-                return Err(CliError::input(format!(
-                    "{name}: its columns differ from {first}'s: not shards of one sweep"
-                )))
+                return Err(MergeError::Columns {
+                    table: name.clone(),
+                    first: first.to_string(),
+                })
             }
             Some(_) => {}
         }
         for (k, l) in lines.enumerate().filter(|(_, l)| !l.is_empty()) {
-            let i = row_index(l).ok_or_else(|| CliError::input(format!("{name}:{}: no run index", k + 2)))?;
+            let i = row_index(l).ok_or_else(|| MergeError::NoIndex {
+                table: name.clone(),
+                line: k + 2,
+            })?;
             rows.push((i, l));
         }
     }
     rows.sort_by_key(|(i, _)| *i);
     if let Some(w) = rows.windows(2).find(|w| w[0].0 == w[1].0) {
-        return Err(CliError::input(format!("run {} appears in two shards", w[0].0)));
+        return Err(MergeError::Duplicate { index: w[0].0 });
     }
     let mut out = String::from(header.map_or("", |(_, h)| h));
     out.push('\n');
@@ -259,10 +297,7 @@ mod tests {
         assert_eq!(merge(&[a.clone(), b]).unwrap(), "index,x\n0,a\n1,b\n2,c\n");
         let c = ("c".to_string(), "index,y\n1,b\n".to_string());
         assert!(merge(&[a.clone(), c]).is_err());
-        assert!(merge(&[a.clone(), a])
-            .unwrap_err()
-            .to_string()
-            .contains("two shards"));
+        assert_eq!(merge(&[a.clone(), a]), Err(MergeError::Duplicate { index: 0 }));
         assert_eq!(number(0.1), "0.1");
         assert_eq!(field("a,b"), "\"a,b\"");
     }
