@@ -1,6 +1,7 @@
 //! Every controller's `step` (and `applied`) allocates nothing: a counting
 //! global allocator around a warm-started loop of steps on the PUMA 560.
-//! One #[test] only: a parallel test thread would pollute the counter.
+//! Allocations are counted per thread, so the test harness's own threads
+//! (busy on a loaded machine) cannot pollute the count.
 #![allow(unsafe_code)] // a GlobalAlloc impl is unsafe by definition
 
 use armctl_control::*;
@@ -8,21 +9,32 @@ use armctl_dynamics::robots;
 use armctl_trajectory::{CartesianSample, JointSample};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    ALLOCATIONS.with(|a| a.set(a.get() + 1));
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(|a| a.get())
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -66,16 +78,19 @@ fn allocations_per_run(c: &mut dyn Controller) -> usize {
         c.step(&ms[k], &rs[k], &mut command).expect("step");
         c.applied(&applied);
     }
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     for k in 50..250 {
         c.step(&ms[k], &rs[k], &mut command).expect("step");
         c.applied(&applied);
     }
-    ALLOCATIONS.load(Ordering::SeqCst) - before
+    allocations() - before
 }
 
 #[test]
 fn every_controller_steps_without_allocating() {
+    let before = allocations();
+    std::hint::black_box(vec![1u8; 8]);
+    assert!(allocations() > before, "the counter sees this thread's allocations");
     let model = robots::puma560();
     let n = model.nv();
     let t = 0.001;
