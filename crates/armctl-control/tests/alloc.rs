@@ -90,7 +90,10 @@ fn allocations_per_run(c: &mut dyn Controller) -> usize {
 fn every_controller_steps_without_allocating() {
     let before = allocations();
     std::hint::black_box(vec![1u8; 8]);
-    assert!(allocations() > before, "the counter sees this thread's allocations");
+    assert!(
+        allocations() > before,
+        "the counter sees this thread's allocations"
+    );
     let model = robots::puma560();
     let n = model.nv();
     let t = 0.001;
