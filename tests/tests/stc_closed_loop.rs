@@ -17,7 +17,8 @@ use armctl_control::{
     SisoStcConfig,
 };
 use armctl_dynamics::robots;
-use armctl_sim::{Integrator, JointDrive, Plant, RigidBodyPlant, Rng, SensorModel};
+use armctl_rng::Rng;
+use armctl_sim::{Integrator, JointDrive, Plant, RigidBodyPlant, SensorModel};
 use armctl_trajectory::JointSample;
 use nalgebra::{DVector, Vector3};
 

@@ -11,19 +11,6 @@ use criterion::{criterion_group, criterion_main, Criterion};
 
 const STATES: usize = 256;
 
-/// A fixed SplitMix64 stream mapped to [lo, hi).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
-
 struct States {
     q: Vec<Vec<f64>>,
     v: Vec<Vec<f64>>,
@@ -31,10 +18,10 @@ struct States {
 }
 
 fn states(n: usize) -> States {
-    let mut r = Rng(0x5EED);
+    let mut r = armctl_rng::SplitMix64::new(0x5EED);
     let mut draw = |lo, hi| -> Vec<Vec<f64>> {
         (0..STATES)
-            .map(|_| (0..n).map(|_| r.next(lo, hi)).collect())
+            .map(|_| (0..n).map(|_| r.uniform_in(lo, hi)).collect())
             .collect()
     };
     States {

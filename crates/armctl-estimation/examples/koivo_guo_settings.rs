@@ -11,21 +11,6 @@
 
 use armctl_estimation::{FixedRls, FixedUdRls, Guards, ParamBound, RecursiveEstimator, UpdateStatus};
 
-/// xorshift64* with Box–Muller: seeded, so every run prints the same numbers.
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        ((self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
-    }
-    fn gaussian(&mut self) -> f64 {
-        let (u1, u2) = (self.uniform(), self.uniform());
-        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-    }
-}
-
 fn main() -> Result<(), armctl_estimation::EstimationError> {
     const MU: f64 = 0.95;
     const P0: f64 = 1e4;
@@ -44,7 +29,7 @@ fn main() -> Result<(), armctl_estimation::EstimationError> {
     ud.set_bound(1, ParamBound::at_least(0.05))?;
     directional.set_bound(1, ParamBound::at_least(0.05))?;
 
-    let mut rng = Rng(0x5EED_1983);
+    let mut rng = armctl_rng::Rng::seed_from_u64(0x5EED_1983);
     let (mut v1, mut v2, mut u1, mut u2) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     println!("Koivo-Guo (22), mu = {MU}, P(0) = {P0:e} I, theta0 = {THETA0:?}, noise sigma = {SIGMA}");
     println!("true theta = {before:?} for k < 600, {after:?} after\n");
@@ -64,12 +49,12 @@ fn main() -> Result<(), armctl_estimation::EstimationError> {
         let truth = if k < 600 { before } else { after };
         // Excitation: a square wave plus a small random component; then idle.
         let u = if k < n_excited {
-            (if (k / 15) % 2 == 0 { 1.0 } else { -1.0 }) + 0.3 * rng.gaussian()
+            (if (k / 15) % 2 == 0 { 1.0 } else { -1.0 }) + 0.3 * rng.standard_normal()
         } else {
             0.0
         };
         let phi = [v2, u1, u2, 1.0];
-        let v = truth.iter().zip(phi).map(|(a, b)| a * b).sum::<f64>() + SIGMA * rng.gaussian();
+        let v = truth.iter().zip(phi).map(|(a, b)| a * b).sum::<f64>() + SIGMA * rng.standard_normal();
         guarded.update(&phi, v)?;
         ud.update(&phi, v)?;
         directional.update(&phi, v)?;

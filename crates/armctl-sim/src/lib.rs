@@ -20,7 +20,6 @@ pub mod log;
 pub mod metrics;
 pub mod plant;
 pub mod reference;
-pub mod rng;
 pub mod runner;
 
 pub use drive::JointDrive;
@@ -30,7 +29,6 @@ pub use log::Log;
 pub use metrics::Metrics;
 pub use plant::{Plant, RigidBodyPlant, SensorModel};
 pub use reference::{ReferenceSource, TrajectoryReference};
-pub use rng::Rng;
 pub use runner::{Observer, RunConfig, RunFailure, Runner};
 
 /// The README's example, compiled and run as a doctest.

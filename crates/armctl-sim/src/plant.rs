@@ -5,9 +5,9 @@
 use crate::drive::{JointDrive, DEFAULT_COULOMB_SMOOTHING};
 use crate::error::{invalid, SimError};
 use crate::integrator::{integrate, Integrator, IntegratorWorkspace, SecondOrderSystem, StepFailure};
-use crate::rng::Rng;
 use armctl_control::{Actuation, Measurement};
 use armctl_dynamics::{self as dyn_, Data, JointType, Model};
+use armctl_rng::Rng;
 use nalgebra::{DMatrix, Isometry3};
 
 /// A continuous-time plant stepped by the runner under a held input.

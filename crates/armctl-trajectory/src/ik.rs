@@ -19,6 +19,7 @@
 use crate::error::{IkError, IkErrorKind, TrajectoryError};
 use crate::orientation::orientation_error;
 use armctl_dynamics::{frame_pose_jacobian, frame_position_jacobian, FrameId, Model};
+use armctl_rng::SplitMix64;
 use nalgebra::{DVector, Isometry3, Matrix6, Matrix6xX, Vector3, Vector6};
 
 /// An undamped step up to this multiple of `max_step` is taken (scaled down
@@ -161,7 +162,7 @@ pub struct IkSolver {
     trial: DVector<f64>,
     dq: DVector<f64>,
     best: DVector<f64>,
-    rng: u64,
+    rng: SplitMix64,
 }
 
 /// Result of evaluating the error at a configuration.
@@ -219,7 +220,7 @@ impl IkSolver {
             trial: DVector::zeros(n),
             dq: DVector::zeros(n),
             best: DVector::zeros(n),
-            rng: options.restart_seed,
+            rng: SplitMix64::new(options.restart_seed),
         })
     }
 
@@ -266,7 +267,7 @@ impl IkSolver {
                 self.q.copy_from_slice(seed);
             } else if attempt <= local {
                 for (j, x) in self.q.iter_mut().enumerate() {
-                    let u = 2.0 * next_uniform(&mut self.rng) - 1.0;
+                    let u = 2.0 * self.rng.uniform() - 1.0;
                     *x = seed[j] + self.options.local_perturbation * u;
                 }
             } else {
@@ -499,14 +500,14 @@ impl IkSolver {
     fn random_configuration(&mut self) {
         for j in 0..self.nv {
             let (lo, hi) = finite_range(self.lower[j], self.upper[j]);
-            let u = next_uniform(&mut self.rng);
+            let u = self.rng.uniform();
             self.q[j] = lo + (hi - lo) * u;
         }
     }
 
     /// Resets the restart generator (so repeated runs are bit-identical).
     pub fn reseed(&mut self, seed: u64) {
-        self.rng = seed;
+        self.rng = SplitMix64::new(seed);
     }
 }
 
@@ -518,16 +519,6 @@ fn finite_range(lo: f64, hi: f64) -> (f64, f64) {
     } else {
         (lo, lo)
     }
-}
-
-/// SplitMix64 → uniform in [0, 1).
-fn next_uniform(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    (z >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
 
 fn project(q: &mut DVector<f64>, lower: &DVector<f64>, upper: &DVector<f64>) {

@@ -13,7 +13,7 @@ use common::Rng;
 const POSES: usize = 400;
 
 fn round_trip(name: &str, model: &Model, position_only: bool, seed: u64) -> f64 {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let mut solver = IkSolver::for_tip(model, IkOptions::default()).unwrap();
     let mut data = model.data();
     let (mut ok, mut worst_p, mut worst_o, mut iters, mut attempts) = (0, 0.0f64, 0.0f64, 0, 0);

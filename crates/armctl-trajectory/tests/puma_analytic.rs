@@ -32,7 +32,7 @@ fn pose_error(a: &Isometry3<f64>, b: &Isometry3<f64>) -> (f64, f64) {
 fn every_branch_reproduces_the_pose_and_q_is_recovered() {
     let model = common::puma();
     let ik = PumaIk::puma560().unwrap();
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     let (mut recovered, mut total, mut branches_ok) = (0, 0, 0);
     for _ in 0..300 {
         let q = rng.configuration(&model, 0.0);
@@ -72,7 +72,7 @@ fn dls_agrees_with_an_analytic_branch() {
     let model = common::puma();
     let ik = PumaIk::puma560().unwrap();
     let mut solver = IkSolver::for_tip(&model, IkOptions::default()).unwrap();
-    let mut rng = Rng(12);
+    let mut rng = Rng::new(12);
     let (mut agree, mut solved) = (0, 0);
     for _ in 0..200 {
         let q = rng.configuration(&model, 0.0);

@@ -1,21 +1,17 @@
-//! Test helpers: a seeded generator and a positive-definiteness check.
+//! Test helpers: the project's seeded generator with the draw these tests
+//! use, and a positive-definiteness check.
 #![allow(dead_code, clippy::neg_cmp_op_on_partial_ord)]
 
-/// xorshift64* — deterministic, seeded, no dependency.
-pub struct Rng(u64);
+/// `armctl_rng::Rng` drawing uniformly in [-1, 1).
+pub struct Rng(armctl_rng::Rng);
 
 impl Rng {
     pub fn new(seed: u64) -> Self {
-        Self(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
+        Self(armctl_rng::Rng::seed_from_u64(seed))
     }
     /// Uniform in [-1, 1).
     pub fn uniform(&mut self) -> f64 {
-        let mut s = self.0;
-        s ^= s >> 12;
-        s ^= s << 25;
-        s ^= s >> 27;
-        self.0 = s;
-        (s.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        self.0.uniform_in(-1.0, 1.0)
     }
 }
 

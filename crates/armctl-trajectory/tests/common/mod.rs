@@ -5,19 +5,15 @@
 use armctl_dynamics::{robots, Model};
 use nalgebra::DVector;
 
-/// SplitMix64: deterministic, dependency-free.
-pub struct Rng(pub u64);
+/// The project's SplitMix64 stream, with the draws the tests need.
+pub struct Rng(pub armctl_rng::SplitMix64);
 
 impl Rng {
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+    pub fn new(seed: u64) -> Self {
+        Rng(armctl_rng::SplitMix64::new(seed))
     }
     pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
+        self.0.uniform_in(lo, hi)
     }
     /// A configuration inside the limits, `margin` (fraction) away from them.
     pub fn configuration(&mut self, model: &Model, margin: f64) -> DVector<f64> {
