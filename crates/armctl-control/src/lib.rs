@@ -11,6 +11,8 @@
 //! - [`MotorParameters`], [`MotorPreset`], [`TorqueToVoltage`] and
 //!   [`VoltageToTorque`]: the DC-drive model shared with the plant, its
 //!   presets, and the two adapters between torque and voltage commands.
+//! - [`tuning`]: the stated rules for gains the papers do not give (Li–Han
+//!   K_d, baseline PD and computed-torque gains), for any robot.
 //!
 //! Every constructor validates its gains and dimensions (typed
 //! [`ControlError`]); every `step` allocates nothing and either writes a
@@ -48,6 +50,7 @@ pub mod interface;
 pub mod li_han;
 pub mod motor;
 pub mod stc;
+pub mod tuning;
 mod util;
 
 pub use baselines::{

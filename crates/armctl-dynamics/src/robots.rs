@@ -13,6 +13,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use nalgebra::{Isometry3, Matrix3, Vector3};
 
+use crate::units::{degrees, inches};
 use crate::{DhConvention, DhLink, Inertia, JointLimits, JointType, Model, ModelBuilder, ModelError};
 
 /// Drive-train data of one joint, kept separate from the rigid body
@@ -92,16 +93,6 @@ pub fn by_name(name: &str) -> Result<Model, ModelError> {
             ),
         }),
     }
-}
-
-/// Metres from inches (the PUMA pedestal and the Stanford boom are published in inches).
-pub fn inches(x: f64) -> f64 {
-    x * 0.0254
-}
-
-/// Radians from degrees (published joint limits).
-pub fn degrees(x: f64) -> f64 {
-    x.to_radians()
 }
 
 /// Diagonal inertia `[Ixx, Iyy, Izz]` about the centre of mass, RTB's `I`

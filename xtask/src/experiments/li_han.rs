@@ -548,7 +548,7 @@ fn puma(ctx: &Ctx, m: Method, fast: bool) -> Result<Outcome, RunFailure> {
 /// moving target grows with K_d q̇ / β.
 fn damping_sensitivity(ctx: &Ctx, out: &mut Outcome, fast: bool) -> Result<(), RunFailure> {
     let base = crate::gains::scenario_gains()
-        .map_err(RunFailure)?
+        .map_err(|e| RunFailure(e.to_string()))?
         .into_iter()
         .find(|(f, k, _)| *f == "puma_curve17.toml" && *k == "controller.joint_damping")
         .map(|(_, _, v)| v)
