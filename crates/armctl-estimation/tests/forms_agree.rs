@@ -7,14 +7,8 @@ use proptest::prelude::*;
 fn run(guards: Guards, mu: f64, seed: u64, steps: usize, sparse: bool, expect_ceiling: bool) -> f64 {
     let mut a = FixedRls::<5>::from_array(mu, [0.5; 5], 100.0, guards).unwrap();
     let mut b = FixedUdRls::<5>::from_array(mu, [0.5; 5], 100.0, guards).unwrap();
-    let mut s = seed | 1;
-    let mut rnd = move || {
-        // xorshift64*, deterministic
-        s ^= s >> 12;
-        s ^= s << 25;
-        s ^= s >> 27;
-        (s.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
+    let mut rng = armctl_rng::Rng::seed_from_u64(seed);
+    let mut rnd = move || rng.uniform_in(-1.0, 1.0);
     let truth = [0.3, -1.2, 0.7, 2.0, -0.4];
     let mut worst: f64 = 0.0;
     for k in 0..steps {

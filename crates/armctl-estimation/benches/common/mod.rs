@@ -8,16 +8,12 @@ use nalgebra::{SMatrix, SVector};
 /// Samples in the data ring (a power of two: the index wraps with a mask).
 pub const RING: usize = 1024;
 
-/// Deterministic persistently exciting data ring (xorshift64*): `RING`
-/// regressors of length `p` and `RING` × `m` targets, uniform in [−0.5, 0.5).
+/// Deterministic persistently exciting data ring (the project's seeded
+/// `armctl_rng::Rng`): `RING` regressors of length `p` and `RING` × `m`
+/// targets, uniform in [−0.5, 0.5).
 pub fn data(p: usize, m: usize) -> (Vec<f64>, Vec<f64>) {
-    let mut s = 0x1983_u64;
-    let mut u = move || {
-        s ^= s >> 12;
-        s ^= s << 25;
-        s ^= s >> 27;
-        (s.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut rng = armctl_rng::Rng::seed_from_u64(0x1983);
+    let mut u = move || rng.uniform_in(-0.5, 0.5);
     let phi: Vec<f64> = (0..RING * p).map(|_| u()).collect();
     let y: Vec<f64> = (0..RING * m).map(|_| u()).collect();
     (phi, y)
