@@ -26,10 +26,10 @@ pub use drive::JointDrive;
 pub use error::SimError;
 pub use integrator::Integrator;
 pub use log::Log;
-pub use metrics::Metrics;
+pub use metrics::{Metrics, MetricsAccumulator};
 pub use plant::{Plant, RigidBodyPlant, SensorModel};
 pub use reference::{ReferenceSource, TrajectoryReference};
-pub use runner::{Observer, RunConfig, RunFailure, Runner};
+pub use runner::{logged_rows, Observer, RunConfig, RunFailure, Runner};
 
 /// The README's example, compiled and run as a doctest.
 #[doc = include_str!("../README.md")]

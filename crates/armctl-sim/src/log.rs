@@ -215,15 +215,21 @@ impl Log {
     pub fn write_csv<W: Write>(&self, mut w: W) -> std::io::Result<()> {
         writeln!(w, "{}", self.columns.join(","))?;
         for r in self.rows() {
-            for (i, v) in r.iter().enumerate() {
-                if i > 0 {
-                    w.write_all(b",")?;
-                }
-                write!(w, "{v}")?;
-            }
-            w.write_all(b"\n")?;
+            Log::write_csv_row(&mut w, r)?;
         }
         Ok(())
+    }
+
+    /// Writes one row as [`Log::write_csv`] does (for a log written as the
+    /// run goes, e.g. `armctl_scenario::run_streamed`).
+    pub fn write_csv_row<W: Write>(mut w: W, row: &[f64]) -> std::io::Result<()> {
+        for (i, v) in row.iter().enumerate() {
+            if i > 0 {
+                w.write_all(b",")?;
+            }
+            write!(w, "{v}")?;
+        }
+        w.write_all(b"\n")
     }
 
     /// CSV into a string.

@@ -1,5 +1,6 @@
 //! Tracking metrics over a log or a time window of it: RMS, max and final
-//! joint and hand errors, control effort, saturation, energy.
+//! joint and hand errors, control effort, saturation, energy — computed
+//! over a stored log, or row by row as a run goes ([`MetricsAccumulator`]).
 
 use crate::log::{Layout, Log};
 
@@ -55,101 +56,182 @@ impl Log {
 
     /// Metrics over the samples with `t0 ≤ t ≤ t1` (a small tolerance on the ends).
     pub fn metrics_window(&self, t0: f64, t1: f64) -> Metrics {
-        let l: Layout = self.layout;
-        let n = l.n;
-        let tol = 1e-9 * self.period.max(1e-9);
-        let rows: Vec<&[f64]> = self
-            .rows()
-            .filter(|r| r[Layout::T] >= t0 - tol && r[Layout::T] <= t1 + tol)
-            .collect();
-        let m = rows.len();
-        let mut sq = vec![0.0; n];
-        let mut mx = vec![0.0f64; n];
-        let mut fin = vec![f64::NAN; n];
-        let mut usq = vec![0.0; n];
-        let mut umx = vec![0.0f64; n];
-        let mut sat = vec![0usize; n];
-        let mut any_sat = 0usize;
-        let (mut hsq, mut hmx, mut hfin) = (0.0, 0.0f64, f64::NAN);
-        let (mut rsq, mut rmx, mut rcount) = (0.0, 0.0f64, 0usize);
-        let mut work = 0.0;
-        let mut rot_max = f64::NAN;
-        for r in &rows {
-            let (a, b) = (
-                &r[l.tip() + 3..l.tip() + 7],
-                &r[l.tipref_rot()..l.tipref_rot() + 4],
-            );
-            if b[0].is_finite() {
-                let dot = (a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3])
-                    .abs()
-                    .min(1.0);
-                let angle = 2.0 * dot.acos();
-                rot_max = if rot_max.is_nan() {
-                    angle
-                } else {
-                    rot_max.max(angle)
-                };
-            }
-            let mut s_any = false;
-            for i in 0..n {
-                let e = (r[l.q() + i] - r[l.qref() + i]).abs();
-                sq[i] += e * e;
-                mx[i] = mx[i].max(e);
-                fin[i] = e;
-                if !self.prismatic[i] {
-                    rsq += e * e;
-                    rmx = rmx.max(e);
-                    rcount += 1;
-                }
-                let ua = r[l.ua() + i];
-                usq[i] += ua * ua;
-                umx[i] = umx[i].max(ua.abs());
-                if r[l.u() + i] != ua {
-                    sat[i] += 1;
-                    s_any = true;
-                }
-                work += (r[l.tau() + i] * r[l.qd() + i]).abs() * self.period;
-            }
-            if s_any {
-                any_sat += 1;
-            }
-            let mut h2 = 0.0;
-            for c in 0..3 {
-                let d = r[l.tip() + c] - r[l.tipref() + c];
-                h2 += d * d;
-            }
-            hsq += h2;
-            hmx = hmx.max(h2.sqrt());
-            hfin = h2.sqrt();
+        let mut acc = MetricsAccumulator::new(self.layout, &self.prismatic, self.period, t0, t1);
+        for r in self.rows() {
+            acc.push(r);
         }
-        let mf = m.max(1) as f64;
-        let energy_change = match (rows.first(), rows.last()) {
-            (Some(a), Some(b)) => b[l.energy()] - a[l.energy()],
-            _ => f64::NAN,
-        };
+        acc.finish()
+    }
+}
+
+/// [`Metrics`] of the rows with `t0 ≤ t ≤ t1`, accumulated one row at a
+/// time: what [`Log::metrics_window`] computes over a stored log, for a run
+/// whose rows are not all kept (a streamed or decimated log). Fed the same
+/// rows in the same order it gives the same bits. Allocates only in
+/// [`MetricsAccumulator::new`] and [`MetricsAccumulator::finish`].
+#[derive(Debug, Clone)]
+pub struct MetricsAccumulator {
+    layout: Layout,
+    prismatic: Vec<bool>,
+    period: f64,
+    lo: f64,
+    hi: f64,
+    m: usize,
+    sq: Vec<f64>,
+    mx: Vec<f64>,
+    fin: Vec<f64>,
+    usq: Vec<f64>,
+    umx: Vec<f64>,
+    sat: Vec<usize>,
+    any_sat: usize,
+    hsq: f64,
+    hmx: f64,
+    hfin: f64,
+    rsq: f64,
+    rmx: f64,
+    rcount: usize,
+    work: f64,
+    rot_max: f64,
+    /// (t, energy) of the first and last row in the window.
+    first: Option<(f64, f64)>,
+    last: Option<(f64, f64)>,
+}
+
+impl MetricsAccumulator {
+    /// An empty window `[t0, t1]` over rows of `layout` (joint kinds
+    /// `prismatic`, controller period `period` s).
+    pub fn new(layout: Layout, prismatic: &[bool], period: f64, t0: f64, t1: f64) -> Self {
+        let n = layout.n;
+        let tol = 1e-9 * period.max(1e-9);
+        MetricsAccumulator {
+            layout,
+            prismatic: prismatic.to_vec(),
+            period,
+            lo: t0 - tol,
+            hi: t1 + tol,
+            m: 0,
+            sq: vec![0.0; n],
+            mx: vec![0.0; n],
+            fin: vec![f64::NAN; n],
+            usq: vec![0.0; n],
+            umx: vec![0.0; n],
+            sat: vec![0; n],
+            any_sat: 0,
+            hsq: 0.0,
+            hmx: 0.0,
+            hfin: f64::NAN,
+            rsq: 0.0,
+            rmx: 0.0,
+            rcount: 0,
+            work: 0.0,
+            rot_max: f64::NAN,
+            first: None,
+            last: None,
+        }
+    }
+
+    /// Whether a row at time `t` belongs to the window.
+    pub fn contains(&self, t: f64) -> bool {
+        t >= self.lo && t <= self.hi
+    }
+
+    /// Adds a log row (ignored when its time is outside the window).
+    pub fn push(&mut self, r: &[f64]) {
+        let t = r[Layout::T];
+        if !self.contains(t) {
+            return;
+        }
+        let l = self.layout;
+        let n = l.n;
+        self.m += 1;
+        let (a, b) = (
+            &r[l.tip() + 3..l.tip() + 7],
+            &r[l.tipref_rot()..l.tipref_rot() + 4],
+        );
+        if b[0].is_finite() {
+            let dot = (a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3])
+                .abs()
+                .min(1.0);
+            let angle = 2.0 * dot.acos();
+            self.rot_max = if self.rot_max.is_nan() {
+                angle
+            } else {
+                self.rot_max.max(angle)
+            };
+        }
+        let mut s_any = false;
+        for i in 0..n {
+            let e = (r[l.q() + i] - r[l.qref() + i]).abs();
+            self.sq[i] += e * e;
+            self.mx[i] = self.mx[i].max(e);
+            self.fin[i] = e;
+            if !self.prismatic[i] {
+                self.rsq += e * e;
+                self.rmx = self.rmx.max(e);
+                self.rcount += 1;
+            }
+            let ua = r[l.ua() + i];
+            self.usq[i] += ua * ua;
+            self.umx[i] = self.umx[i].max(ua.abs());
+            if r[l.u() + i] != ua {
+                self.sat[i] += 1;
+                s_any = true;
+            }
+            self.work += (r[l.tau() + i] * r[l.qd() + i]).abs() * self.period;
+        }
+        if s_any {
+            self.any_sat += 1;
+        }
+        let mut h2 = 0.0;
+        for c in 0..3 {
+            let d = r[l.tip() + c] - r[l.tipref() + c];
+            h2 += d * d;
+        }
+        self.hsq += h2;
+        self.hmx = self.hmx.max(h2.sqrt());
+        self.hfin = h2.sqrt();
+        let te = (t, r[l.energy()]);
+        if self.first.is_none() {
+            self.first = Some(te);
+        }
+        self.last = Some(te);
+    }
+
+    /// Samples in the window so far.
+    pub fn samples(&self) -> usize {
+        self.m
+    }
+
+    /// The metrics of the rows pushed so far.
+    pub fn finish(&self) -> Metrics {
+        let mf = self.m.max(1) as f64;
+        let rc = self.rcount;
         Metrics {
-            t0: rows.first().map_or(f64::NAN, |r| r[Layout::T]),
-            t1: rows.last().map_or(f64::NAN, |r| r[Layout::T]),
-            samples: m,
-            rms_error_per_joint: sq.iter().map(|s| (s / mf).sqrt()).collect(),
-            max_error_per_joint: mx,
-            final_error_per_joint: fin,
-            rms_error_revolute_rad: if rcount > 0 {
-                (rsq / rcount as f64).sqrt()
+            t0: self.first.map_or(f64::NAN, |f| f.0),
+            t1: self.last.map_or(f64::NAN, |f| f.0),
+            samples: self.m,
+            rms_error_per_joint: self.sq.iter().map(|s| (s / mf).sqrt()).collect(),
+            max_error_per_joint: self.mx.clone(),
+            final_error_per_joint: self.fin.clone(),
+            rms_error_revolute_rad: if rc > 0 {
+                (self.rsq / rc as f64).sqrt()
             } else {
                 f64::NAN
             },
-            max_error_revolute_rad: if rcount > 0 { rmx } else { f64::NAN },
-            rms_hand_error_m: (hsq / mf).sqrt(),
-            max_hand_error_m: hmx,
-            final_hand_error_m: hfin,
-            max_orientation_error_rad: rot_max,
-            rms_command_per_joint: usq.iter().map(|s| (s / mf).sqrt()).collect(),
-            max_command_per_joint: umx,
-            saturated_fraction: any_sat as f64 / mf,
-            saturated_fraction_per_joint: sat.iter().map(|&s| s as f64 / mf).collect(),
-            actuator_work_j: work,
-            energy_change_j: energy_change,
+            max_error_revolute_rad: if rc > 0 { self.rmx } else { f64::NAN },
+            rms_hand_error_m: (self.hsq / mf).sqrt(),
+            max_hand_error_m: self.hmx,
+            final_hand_error_m: self.hfin,
+            max_orientation_error_rad: self.rot_max,
+            rms_command_per_joint: self.usq.iter().map(|s| (s / mf).sqrt()).collect(),
+            max_command_per_joint: self.umx.clone(),
+            saturated_fraction: self.any_sat as f64 / mf,
+            saturated_fraction_per_joint: self.sat.iter().map(|&s| s as f64 / mf).collect(),
+            actuator_work_j: self.work,
+            energy_change_j: match (self.first, self.last) {
+                (Some(a), Some(b)) => b.1 - a.1,
+                _ => f64::NAN,
+            },
         }
     }
 }

@@ -10,7 +10,9 @@
 //! ([`StepPlan`]; `RunConfig::allow_fractional_period = false` rejects that
 //! instead). With `delay_samples = 1` the input applied over
 //! [t_k, t_{k+1}) is the one computed at t_{k−1} (zero before the first).
-//! After every plant step the state is checked for divergence.
+//! After every plant step the state is checked for divergence. The log
+//! keeps every sample, or every N-th from t = 0 plus the last one
+//! ([`Runner::set_log_every`]); observers see every sample.
 //! Nothing on this path allocates (proven by `tests/alloc.rs`).
 
 use crate::error::{invalid, SimError};
@@ -18,6 +20,7 @@ pub use crate::log::{Layout, Log};
 use crate::plant::Plant;
 pub use crate::reference::ReferenceSource;
 use armctl_control::{Controller, Measurement, Reference};
+use std::num::NonZeroUsize;
 
 /// Timing and safety settings of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -123,9 +126,20 @@ pub fn substeps(period: f64, dt: f64) -> Result<usize, SimError> {
     Ok(k as usize)
 }
 
+/// Rows a log keeps of `samples` controller samples when it keeps every
+/// `every`-th from the first, plus the last ([`Runner::set_log_every`]).
+pub fn logged_rows(samples: usize, every: usize) -> usize {
+    let every = every.max(1);
+    match samples {
+        0 => 0,
+        s => (s - 1) / every + 1 + usize::from((s - 1) % every != 0),
+    }
+}
+
 /// Called by the runner as the run proceeds (argmin-style observers). Default: nothing.
 pub trait Observer {
-    /// After sample `k` of `total` was logged (`row` is the log row).
+    /// After sample `k` of `total` was recorded (`row` is its log row, also
+    /// when the log does not keep it: [`Runner::set_log_every`]).
     fn on_sample(&mut self, _k: usize, _total: usize, _row: &[f64]) {}
 }
 
@@ -170,6 +184,7 @@ pub struct Runner<P, C, R> {
     row: Vec<f64>,
     q0: Vec<f64>,
     param_names: Vec<String>,
+    log_every: usize,
 }
 
 impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
@@ -242,6 +257,7 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
             row: vec![0.0; layout.width()],
             q0: plant.q().to_vec(),
             param_names,
+            log_every: 1,
             plant,
             controller,
             reference,
@@ -251,9 +267,27 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
         })
     }
 
-    /// Number of controller samples the run will log.
+    /// Number of controller samples the run will take.
     pub fn samples(&self) -> usize {
         self.samples
+    }
+    /// Keep every `every`-th sample in the log (t = 0, `every`·T, …) plus
+    /// the last one, so a long run's log fits in memory; 1 (the default)
+    /// keeps all. Observers still see every sample.
+    pub fn set_log_every(&mut self, every: NonZeroUsize) {
+        self.log_every = every.get();
+    }
+    /// Every how many samples the log keeps one.
+    pub fn log_every(&self) -> usize {
+        self.log_every
+    }
+    /// Rows the log of a complete run holds ([`logged_rows`]).
+    pub fn logged_samples(&self) -> usize {
+        logged_rows(self.samples, self.log_every)
+    }
+    /// The log's column names (as [`Runner::new_log`] would name them).
+    pub fn log_columns(&self) -> Vec<String> {
+        self.log_with_capacity(0).columns
     }
     /// How each controller interval is integrated.
     pub fn step_plan(&self) -> StepPlan {
@@ -266,6 +300,11 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
 
     /// An empty log sized for this run (allocates; call before [`Runner::run_into`]).
     pub fn new_log(&self) -> Log {
+        // one more: a failed run keeps the last sample it recorded
+        self.log_with_capacity(self.logged_samples() + 1)
+    }
+
+    fn log_with_capacity(&self, rows: usize) -> Log {
         let n = self.plant.dof();
         let mut log = Log::new(
             (0..n).map(|i| self.plant.joint_name(i).to_string()).collect(),
@@ -273,7 +312,7 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
             &self.param_names,
             self.controller.name().to_string(),
             self.controller.period(),
-            self.samples,
+            rows,
         );
         log.cartesian_reference = self.reference.has_cartesian();
         log.joint_reference = self.reference.joint_dof().is_some();
@@ -295,7 +334,25 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
     }
 
     /// The allocation-free core: appends rows to `log` (from [`Runner::new_log`]).
+    /// A run that fails keeps the last sample it recorded, kept or not by
+    /// [`Runner::set_log_every`].
     pub fn run_into<O: Observer>(&mut self, log: &mut Log, observer: &mut O) -> Result<(), SimError> {
+        let mut pending = false;
+        let result = self.run_samples(log, observer, &mut pending);
+        if pending {
+            log.push_row(&self.row);
+        }
+        result
+    }
+
+    /// The sample loop; `pending` is set while `self.row` holds a recorded
+    /// sample the log did not keep.
+    fn run_samples<O: Observer>(
+        &mut self,
+        log: &mut Log,
+        observer: &mut O,
+        pending: &mut bool,
+    ) -> Result<(), SimError> {
         let n = self.plant.dof();
         let l = log.layout;
         let period = self.controller.period();
@@ -337,7 +394,10 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
                 self.held.copy_from_slice(&self.applied);
             }
             self.record(t, &l);
-            log.push_row(&self.row);
+            *pending = k % self.log_every != 0 && k + 1 != self.samples;
+            if !*pending {
+                log.push_row(&self.row);
+            }
             observer.on_sample(k, self.samples, &self.row);
             if k + 1 == self.samples {
                 break;
