@@ -11,6 +11,7 @@ mod controller;
 mod plant;
 mod reference;
 mod robot;
+mod warnings;
 
 pub use controller::{BoxedController, ControllerContext, ControllerFactory};
 
@@ -54,6 +55,9 @@ pub struct Built {
     pub reference_duration: f64,
     /// Findings that do not stop the run (e.g. a reference beyond joint limits).
     pub warnings: Vec<String>,
+    /// The log keeps every `log_every`-th sample (`[log] every`; the
+    /// runner is set so).
+    pub log_every: std::num::NonZeroUsize,
 }
 
 impl std::fmt::Debug for Built {
@@ -156,7 +160,16 @@ impl Builder {
             .map_err(at("initial"))?;
         let config = run_config(sc, sc.plant.dt_s, refs.duration)?;
         check_metrics(&sc.metrics)?;
-        let runner = Runner::new(plant.plant, controller, refs.reference, config).map_err(runner_error)?;
+        let warnings = warnings::run_warnings(
+            &nominal,
+            &refs.reference,
+            &refs.ik_misses,
+            config.duration,
+            c.period_s,
+        );
+        let mut runner =
+            Runner::new(plant.plant, controller, refs.reference, config).map_err(runner_error)?;
+        runner.set_log_every(sc.log.every);
         Ok(Built {
             name,
             runner,
@@ -165,7 +178,8 @@ impl Builder {
             repeats: refs.repeats,
             metrics: sc.metrics.clone(),
             reference_duration: refs.duration,
-            warnings: refs.warnings,
+            warnings,
+            log_every: sc.log.every,
         })
     }
 }

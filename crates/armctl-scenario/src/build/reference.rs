@@ -1,8 +1,8 @@
 //! `[reference]` and `[initial]`: the named path (a hand path, or a joint
 //! path), time scaling, repeats, out-and-back and holds with their labelled
 //! windows; the IK conversion of a hand path for a controller that reads
-//! joints (its joint-limit excursions and misses become warnings); and the
-//! start state.
+//! joints (its IK misses are kept for the run's warnings,
+//! [`super::warnings`]); and the start state.
 
 use super::joint_list;
 use super::Part;
@@ -12,8 +12,8 @@ use armctl_control::{Controller, ReferenceKind};
 use armctl_dynamics::Model;
 use armctl_sim::{ReferenceSource, TrajectoryReference};
 use armctl_trajectory::{
-    self as traj, cartesian_to_joint, CartesianTrajectory, ConversionOptions, ConversionReport,
-    JointTrajectory, OrientationMode, SharedPath,
+    self as traj, cartesian_to_joint, CartesianTrajectory, ConversionOptions, JointTrajectory,
+    OrientationMode, SharedPath,
 };
 use nalgebra::{DVector, Vector3};
 use std::sync::Arc;
@@ -26,7 +26,7 @@ pub(crate) struct ReferenceParts {
     pub parts: Vec<Part>,
     pub repeats: Vec<Part>,
     pub duration: f64,
-    pub warnings: Vec<String>,
+    pub ik_misses: Vec<super::warnings::IkMiss>,
     pub q0: Vec<f64>,
     pub qd0: Vec<f64>,
 }
@@ -103,7 +103,7 @@ pub(crate) fn build(
         Some(v) => joint_list("reference.ik_seed", v, n)?,
         None => traj::mid_range(nominal),
     };
-    let mut warnings = Vec::new();
+    let mut ik_misses = Vec::new();
     if let (true, None, Some(hand)) = (needs_joint, &refs.joint, &refs.cartesian) {
         let mut options = ConversionOptions::new(period);
         if n < 6 {
@@ -111,7 +111,14 @@ pub(crate) fn build(
         }
         let path = cartesian_to_joint(nominal, nominal.tip(), hand.as_ref(), &seed, &options)
             .map_err(at("reference"))?;
-        warnings.extend(conversion_warnings(&path.report));
+        // joint-limit excursions are checked over the run, not the whole
+        // path, once the run's length is known (super::warnings)
+        ik_misses.extend(
+            path.report
+                .ik_failures
+                .iter()
+                .map(|f| (f.time, f.position_residual, f.orientation_residual)),
+        );
         refs.joint = Some(Arc::new(path.trajectory));
     }
     // the hand path is always logged as the tip reference when there is one
@@ -135,33 +142,10 @@ pub(crate) fn build(
         parts: refs.parts,
         repeats: refs.repeats,
         duration,
-        warnings,
+        ik_misses,
         q0,
         qd0,
     })
-}
-
-/// Joint-limit excursions and IK misses of a conversion, as run warnings
-/// (nothing is clamped).
-fn conversion_warnings(report: &ConversionReport) -> Vec<String> {
-    let mut out = Vec::new();
-    for v in &report.limit_violations {
-        out.push(format!(
-            "joint {} `{}`: the IK reference leaves its limits [{:.4}, {:.4}] from t = {:.3} s ({} samples, worst {:.4} at t = {:.3} s); \
-             the plant does not enforce joint limits",
-            v.joint, v.name, v.lower, v.upper, v.first_time, v.samples, v.worst_value, v.worst_time
-        ));
-    }
-    if let Some(f) = report.ik_failures.first() {
-        out.push(format!(
-            "IK missed its tolerance at {} samples (first at t = {:.3} s: residual {:.2e} m, {:.2e} rad)",
-            report.ik_failures.len(),
-            f.time,
-            f.position_residual,
-            f.orientation_residual
-        ));
-    }
-    out
 }
 
 /// `[initial]` over the reference's start: the joint reference at t = 0,

@@ -72,6 +72,32 @@ pub struct Scenario {
     /// Extra metrics windows.
     #[serde(default)]
     pub metrics: MetricsSpec,
+    /// What the log keeps.
+    #[serde(default)]
+    pub log: LogSpec,
+}
+
+/// `[log]`: what the run log (`log.csv`) keeps. The summary's metrics are
+/// computed from every sample whatever it keeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LogSpec {
+    /// Keep every N-th controller sample from t = 0, plus the last one.
+    /// Default 1 (all). `armctl run --log-every N` sets it.
+    #[serde(default = "every_sample")]
+    pub every: std::num::NonZeroUsize,
+}
+
+fn every_sample() -> std::num::NonZeroUsize {
+    std::num::NonZeroUsize::MIN
+}
+
+impl Default for LogSpec {
+    fn default() -> Self {
+        LogSpec {
+            every: every_sample(),
+        }
+    }
 }
 
 /// `[robot]`.
