@@ -6,8 +6,11 @@
 //! sorted by grid index. `--shard I/N` runs a deterministic slice of the grid
 //! (`armctl sweep-merge` joins the shards' tables); `--seed S` gives run `k`
 //! the seed `armctl_scenario::sweep::table::run_seed(S, k)`, the same in any shard. Failed runs are
-//! reported on stderr with their reason as they finish. Exit status 3 if a
-//! run's scenario is invalid, 4 if a run failed while running (`docs/cli.md`).
+//! reported on stderr with their reason as they finish. `--logs` writes each
+//! run's log to `DIR/logs/run-K.csv` (K its grid index), streamed as for
+//! `armctl run`; without it no log is kept at all, so a sweep's memory does
+//! not grow with its runs' length. Exit status 3 if a run's scenario is
+//! invalid, 4 if a run failed while running (`docs/cli.md`).
 
 use std::io::Write as _;
 use std::path::PathBuf;
@@ -15,8 +18,10 @@ use std::sync::Mutex;
 
 use armctl_scenario::sweep::table::{self, Columns};
 use armctl_scenario::sweep::{self, Job};
-use armctl_scenario::{self as scenario, error_chain, Builder, ProgressBar, Summary};
+use armctl_scenario::{self as scenario, error_chain, Builder, ProgressBar, StreamOptions, Summary};
+use armctl_sim::runner::NoObserver;
 use rayon::prelude::*;
+use std::num::NonZeroUsize;
 
 use crate::io::Messages;
 use crate::outdir::OutDir;
@@ -56,6 +61,23 @@ pub struct SweepArgs {
     /// Seed of the sweep: run k gets its own seed derived from S and k.
     #[arg(long, value_name = "S")]
     seed: Option<u64>,
+    /// Also write each run's log, DIR/logs/run-K.csv (K: the run's index).
+    #[arg(long)]
+    logs: bool,
+    /// With --logs: keep every N-th controller sample in each log (as `armctl run --log-every`).
+    #[arg(long, value_name = "N", requires = "logs")]
+    log_every: Option<NonZeroUsize>,
+    /// With --logs: a run whose log would be larger than this (MiB) is refused (its row says why).
+    #[arg(long, value_name = "MIB", default_value_t = crate::run::DEFAULT_MAX_LOG_MIB)]
+    max_log_mib: u64,
+}
+
+/// Where and how `--logs` writes the runs' logs.
+#[derive(Clone, Copy)]
+struct Logs<'a> {
+    dir: Option<&'a OutDir>,
+    every: Option<NonZeroUsize>,
+    max_mib: u64,
 }
 
 /// Runs the subcommand.
@@ -106,10 +128,15 @@ pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
     let sink = Mutex::new(file);
     let bar = ProgressBar::new("sweep", todo.len(), msg.progress());
     let builder = Builder::new();
+    let logs = Logs {
+        dir: args.logs.then_some(&out),
+        every: args.log_every,
+        max_mib: args.max_log_mib,
+    };
     let run_one = |k: usize| -> (usize, Result<Summary, String>) {
         let job = &jobs[k];
         bar.start(&job.label);
-        let result = run_job(&builder, job);
+        let result = run_job(&builder, job, k, logs);
         let row = columns.row(k, job, result.as_ref().map_err(String::as_str));
         if let Ok(mut f) = sink.lock() {
             // A row that cannot be appended is reported; the sweep goes on.
@@ -197,16 +224,39 @@ pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
     })
 }
 
-/// One run: the scenario with the job's overrides, summary named by its label.
-fn run_job(builder: &Builder, job: &Job) -> Result<Summary, String> {
-    scenario::load_with_overrides(&job.path, &job.overrides)
-        .and_then(|l| builder.run(&l))
-        .map(|o| {
-            let mut s = o.summary;
-            s.name = job.label.clone();
-            s
-        })
-        .map_err(|e| error_chain(&e))
+/// One run `k`: the scenario with the job's overrides, summary named by its
+/// label; its log streamed to `logs/run-K.csv` with `--logs`, else not kept.
+fn run_job(builder: &Builder, job: &Job, k: usize, logs: Logs<'_>) -> Result<Summary, String> {
+    let loaded = scenario::load_with_overrides(&job.path, &job.overrides).map_err(|e| error_chain(&e))?;
+    let mut built = builder.build(&loaded).map_err(|e| error_chain(&e))?;
+    if let Some(n) = logs.every {
+        built.log_every = n;
+        built.runner.set_log_every(n);
+    }
+    let outcome = match logs.dir {
+        Some(dir) => {
+            crate::run::check_log_size(&built, logs.max_mib)?;
+            crate::run::stream_log(dir, &log_name(k), &mut built, &mut NoObserver)
+                .map_err(|e| e.to_string())?
+        }
+        None => {
+            // no log: only the summary, accumulated as the run goes
+            let keep = StreamOptions {
+                keep_rows: NonZeroUsize::MIN,
+            };
+            scenario::run_streamed(&mut built, std::io::sink(), keep, &mut NoObserver)
+                .map_err(|e| e.to_string())?
+                .outcome
+        }
+    };
+    let mut s = outcome.summary;
+    s.name = job.label.clone();
+    Ok(s)
+}
+
+/// The log of run `k` under `--logs`.
+fn log_name(k: usize) -> String {
+    format!("logs/run-{k}.csv")
 }
 
 /// The joint count of a job's robot (0 when its scenario does not load:
