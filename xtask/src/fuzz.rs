@@ -23,7 +23,7 @@ cargo xtask fuzz [--seconds N] [--target T]... [--update-corpus]
 Needs cargo-afl (`cargo install cargo-afl`). Exit status: 0 no crash, 1 new
 crashes or hangs saved to crates/armctl-fuzz/regressions/, 2 usage or set-up error.";
 
-const TARGETS: &[&str] = &["urdf", "states"];
+const TARGETS: &[&str] = &["urdf", "states", "scenario"];
 
 /// Options of `cargo xtask fuzz`.
 #[derive(Debug, Clone, PartialEq)]

@@ -15,6 +15,7 @@
 use std::sync::OnceLock;
 
 use armctl_cli::states::{evaluate, header_line, parse_state};
+use armctl_control::Controller;
 use armctl_dynamics::{
     aba, coriolis_times_qd, crba, frame_jacobian, gravity, kinetic_energy, potential_energy, rnea, robots,
     Model, ReferenceFrame,
@@ -22,13 +23,14 @@ use armctl_dynamics::{
 
 /// The targets, by the name `cargo xtask fuzz --target` and the corpus
 /// folders use.
-pub const TARGETS: &[&str] = &["urdf", "states"];
+pub const TARGETS: &[&str] = &["urdf", "states", "scenario"];
 
 /// Runs target `name` on `data`; `false` if there is no such target.
 pub fn run(name: &str, data: &[u8]) -> bool {
     match name {
         "urdf" => urdf(data),
         "states" => states(data),
+        "scenario" => scenario(data),
         _ => return false,
     }
     true
@@ -185,4 +187,72 @@ fn check_output_line(line: &str, q: &[f64]) {
         .collect();
     let same = echoed.len() == q.len() && echoed.iter().zip(q).all(|(a, b)| a.to_bits() == b.to_bits());
     assert!(same, "q does not read back bit for bit: {q:?} -> {echoed:?}");
+}
+
+/// Scenario settings past which a build would take long (a fine IK
+/// conversion of a long hand path), not go wrong: the fuzzer skips them so
+/// an execution stays short. (Such a build is slow, not broken; its cost
+/// grows with duration / period like the run's.)
+const MAX_BUILD_SAMPLES: f64 = 20_000.0;
+
+/// The scenario parser and builder ([`armctl_scenario::load_str`],
+/// [`armctl_scenario::build`]). Contract: a typed error with a non-empty
+/// message, or a scenario that builds or is refused with one; never a
+/// panic. A scenario that loads names its robot; one that builds has a
+/// runner whose sample count and log columns agree with its settings, and
+/// its warnings name no time beyond the run. Robots are the built-ins only
+/// (a fuzzed file path would read the machine's files).
+pub fn scenario(data: &[u8]) {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let loaded = match armctl_scenario::load_str(text, "fuzz.toml", std::path::Path::new(".")) {
+        Ok(l) => l,
+        Err(e) => {
+            assert!(
+                !armctl_scenario::error_chain(&e).is_empty(),
+                "an error without a message"
+            );
+            return;
+        }
+    };
+    let sc = &loaded.scenario;
+    if !robots::BUILT_IN.contains(&sc.robot.model.as_str()) {
+        return;
+    }
+    let period = sc.controller.period_s;
+    // NaN counts as long / too short: such settings are the builder's to refuse, at no cost
+    let long = |d: Option<f64>| d.is_some_and(|d| (d / period).is_nan() || d / period > MAX_BUILD_SAMPLES);
+    if period.is_nan() || period < 1e-4 || long(sc.sim.duration_s) {
+        return;
+    }
+    match armctl_scenario::build(&loaded) {
+        Err(e) => assert!(
+            !armctl_scenario::error_chain(&e).is_empty(),
+            "an error without a message"
+        ),
+        Ok(built) => {
+            let runner = &built.runner;
+            let duration = runner.config().duration;
+            assert!(duration.is_finite() && duration >= 0.0, "duration {duration}");
+            let expected = (duration / runner.controller.period() + 1e-9).floor() + 1.0;
+            assert_eq!(runner.samples() as f64, expected, "samples of a {duration} s run");
+            assert_eq!(
+                runner.log_columns().len(),
+                16 + 9 * built.true_model.nv() + runner.controller.parameter_names().len()
+            );
+            for w in &built.warnings {
+                for t in w
+                    .split("t = ")
+                    .skip(1)
+                    .filter_map(|s| s.split(' ').next()?.parse::<f64>().ok())
+                {
+                    assert!(
+                        t <= duration + 1e-3,
+                        "warning time {t} beyond the {duration} s run: {w}"
+                    );
+                }
+            }
+        }
+    }
 }

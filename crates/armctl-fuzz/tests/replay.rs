@@ -74,3 +74,12 @@ fn targets_exercise_their_parsers() {
     let s = armctl_cli::states::parse_state("{\"q\": [0.1, -0.2]}", &model).unwrap();
     assert!(s.is_some());
 }
+
+#[test]
+fn scenario_corpus_and_regressions() {
+    assert!(
+        replay("corpus", "scenario") >= 5,
+        "the scenario corpus is committed"
+    );
+    replay("regressions", "scenario");
+}
