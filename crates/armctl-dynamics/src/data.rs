@@ -34,6 +34,9 @@ pub struct Data {
     pub jdot_qd: Vector6<f64>,
     /// 3×n position Jacobian of the last `frame_position_jacobian` call.
     pub position_jacobian: nalgebra::Matrix3xX<f64>,
+    /// n × 10·n regressor of `torque_regressor` / `slotine_li_regressor`
+    /// (body columns, Pinocchio's parameter order).
+    pub torque_regressor: DMatrix<f64>,
 
     /// True if `forward_kinematics` ran last (poses live in `body_poses`),
     /// false if a matrix pass did (poses live in `o_m_i`).
@@ -60,6 +63,8 @@ pub struct Data {
     pub(crate) sdot_world: Vec<Vector6<f64>>,
     pub(crate) i_world: Vec<Matrix6<f64>>,
     pub(crate) b_world: Vec<Matrix6<f64>>,
+    // Regressor scratch (its own forward pass, see regressor.rs)
+    pub(crate) regressor: crate::regressor_pass::RegressorScratch,
 }
 
 impl Data {
@@ -77,6 +82,7 @@ impl Data {
             jacobian: Matrix6xX::zeros(n),
             jdot_qd: Vector6::zeros(),
             position_jacobian: nalgebra::Matrix3xX::zeros(n),
+            torque_regressor: DMatrix::zeros(n, crate::regressor::PARAMETERS_PER_BODY * n),
             poses_in_quaternions: false,
             li_m_i: vec![Se3::IDENTITY; n],
             o_m_i: vec![Se3::IDENTITY; n],
@@ -95,6 +101,7 @@ impl Data {
             sdot_world: vec![Vector6::zeros(); n],
             i_world: vec![Matrix6::zeros(); n],
             b_world: vec![Matrix6::zeros(); n],
+            regressor: crate::regressor_pass::RegressorScratch::new(model),
         }
     }
 

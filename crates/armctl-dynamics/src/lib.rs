@@ -33,6 +33,9 @@ mod energy;
 mod error;
 mod kinematics;
 mod model;
+mod parameters;
+mod regressor;
+mod regressor_pass;
 mod rnea;
 mod spatial;
 mod trig;
@@ -53,6 +56,11 @@ pub use kinematics::{
 pub use model::{
     Frame, FrameId, Inertia, Joint, JointIndex, JointLimits, JointType, Model, MAX_INERTIA, MAX_LENGTH,
     MAX_MASS,
+};
+pub use parameters::BODY_PARAMETER_NAMES;
+pub use regressor::{
+    slotine_li_regressor, slotine_li_regressor_into, torque_regressor, torque_regressor_into, JointTerms,
+    PARAMETERS_PER_BODY,
 };
 pub use rnea::{coriolis_times_qd, gravity, rnea, rnea_with_wrench};
 
