@@ -1,4 +1,4 @@
-//! `armctl dynamics --model M [--tip LINK] --states FILE`: evaluates the
+//! `armctl dynamics --model M [--tip LINK] --states FILE [--regressor]`: evaluates the
 //! kinematics and dynamics of a model on states read from a JSON Lines file
 //! and writes one JSON line per state, in the format of the reference
 //! fixtures (`crates/armctl-dynamics/tests/fixtures/README.md`), so the output
@@ -13,7 +13,10 @@
 //! and `tip_pose` (4×4 row-major), `jacobian` (6×n row-major, rows [v; ω],
 //! world-aligned axes at the tip origin), `mass_matrix` (n×n row-major),
 //! `inverse_dynamics` (from `qdd`), `gravity`, `coriolis_times_qd` and
-//! `forward_dynamics` (from `tau`).
+//! `forward_dynamics` (from `tau`). With `--regressor`, also
+//! `torque_regressor` (Y(q, q̇, q̈), n × 10·n row-major, body columns in
+//! Pinocchio's parameter order, as `computeJointTorqueRegressor`) and
+//! `dynamic_parameters` (the model's π, so τ = Y π).
 
 use std::fmt::Write as _;
 use std::io::{BufWriter, Write};
@@ -34,7 +37,10 @@ struct State {
 
 /// Runs the subcommand.
 pub fn main(args: &[String]) -> Result<(), CliError> {
-    let args = Args::parse(args, &["model", "tip", "states"])?;
+    // `--regressor` is the one value-less option: taken out before the shared parser.
+    let regressor = args.iter().any(|a| a == "--regressor");
+    let args: Vec<String> = args.iter().filter(|a| *a != "--regressor").cloned().collect();
+    let args = Args::parse(&args, &["model", "tip", "states"])?;
     if let Some(extra) = args.positional.first() {
         return Err(CliError::usage(format!("unexpected argument `{extra}`")));
     }
@@ -58,7 +64,7 @@ pub fn main(args: &[String]) -> Result<(), CliError> {
             continue;
         };
         line_buf.clear();
-        evaluate(&model, &mut data, tip, &state, &mut line_buf).map_err(at)?;
+        evaluate(&model, &mut data, tip, &state, regressor, &mut line_buf).map_err(at)?;
         out.write_all(line_buf.as_bytes()).map_err(io_err)?;
     }
     out.flush().map_err(io_err)
@@ -146,7 +152,14 @@ fn parse_state(line: &str, model: &Model) -> Result<Option<State>, String> {
 }
 
 /// Evaluates every output for one state and appends its JSON line to `out`.
-fn evaluate(model: &Model, data: &mut Data, tip: FrameId, s: &State, out: &mut String) -> Result<(), String> {
+fn evaluate(
+    model: &Model,
+    data: &mut Data,
+    tip: FrameId,
+    s: &State,
+    regressor: bool,
+    out: &mut String,
+) -> Result<(), String> {
     let n = model.nv();
     let err = |e: dynamics::DynamicsError| format!("{e}");
 
@@ -184,7 +197,17 @@ fn evaluate(model: &Model, data: &mut Data, tip: FrameId, s: &State, out: &mut S
         .as_slice()
         .to_vec();
 
-    let fields: [(&str, &[f64]); 11] = [
+    let (torque_regressor, dynamic_parameters) = if regressor {
+        let y = dynamics::torque_regressor(model, data, &s.q, &s.qd, &s.qdd).map_err(err)?;
+        let rows: Vec<f64> = (0..y.nrows())
+            .flat_map(|r| (0..y.ncols()).map(move |c| (r, c)))
+            .map(|(r, c)| y[(r, c)])
+            .collect();
+        (rows, model.dynamic_parameters().as_slice().to_vec())
+    } else {
+        (Vec::new(), Vec::new())
+    };
+    let mut fields: Vec<(&str, &[f64])> = vec![
         ("q", &s.q),
         ("qd", &s.qd),
         ("qdd", &s.qdd),
@@ -197,6 +220,10 @@ fn evaluate(model: &Model, data: &mut Data, tip: FrameId, s: &State, out: &mut S
         ("coriolis_times_qd", &coriolis),
         ("forward_dynamics", &forward),
     ];
+    if regressor {
+        fields.push(("torque_regressor", &torque_regressor));
+        fields.push(("dynamic_parameters", &dynamic_parameters));
+    }
     out.push('{');
     for (k, (key, values)) in fields.iter().enumerate() {
         if k > 0 {

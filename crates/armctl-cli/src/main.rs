@@ -15,7 +15,7 @@ armctl — model, identify and control robot manipulators
 
 USAGE:
     armctl inspect --model M
-    armctl dynamics --model M [--tip LINK] --states FILE
+    armctl dynamics --model M [--tip LINK] --states FILE [--regressor]
     armctl run SCENARIO.toml --out DIR
     armctl sweep SCENARIO.toml... --out DIR
     armctl help

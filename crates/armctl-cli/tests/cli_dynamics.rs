@@ -134,6 +134,79 @@ fn reproduces_the_stanford_robotics_toolbox_fixture() {
     reproduces("stanford", None, "stanford_rtb.jsonl");
 }
 
+/// `--regressor` adds Pinocchio's `computeJointTorqueRegressor` (row-major)
+/// and the model's parameters, so the line's inverse dynamics is Y π.
+#[test]
+fn regressor_option_reproduces_the_pinocchio_regressor_fixture() {
+    for (robot, fixture_name) in [
+        ("ur5.urdf", "regressor_ur5.jsonl"),
+        ("panda.urdf", "regressor_panda.jsonl"),
+    ] {
+        let path = fixture(fixture_name);
+        let out = armctl(&[
+            "dynamics",
+            "--regressor",
+            "--model",
+            &urdf(robot),
+            "--states",
+            &path,
+        ]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let ours: Vec<Value> = String::from_utf8(out.stdout)
+            .unwrap()
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap())
+            .collect();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let reference: Vec<Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+        assert_eq!(ours.len(), reference.len());
+        let pi_ref = numbers(&reference[0], "dynamic_parameters");
+        for (line, (a, b)) in ours.iter().zip(&reference).enumerate().skip(1) {
+            let (y, y_ref) = (numbers(a, "torque_regressor"), numbers(b, "torque_regressor"));
+            assert_eq!(y.len(), y_ref.len());
+            let scale = y_ref.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            let err = y
+                .iter()
+                .zip(&y_ref)
+                .fold(0.0f64, |m, (p, r)| m.max((p - r).abs()))
+                / scale;
+            assert!(err <= 1e-9, "{fixture_name} line {line}: {err:e}");
+            let pi = numbers(a, "dynamic_parameters");
+            assert!(pi
+                .iter()
+                .zip(&pi_ref)
+                .all(|(p, r)| (p - r).abs() <= 1e-12 * r.abs().max(1.0)));
+            let n = numbers(a, "q").len();
+            let tau = numbers(a, "inverse_dynamics");
+            for (i, t) in tau.iter().enumerate() {
+                let yp: f64 = (0..10 * n).map(|c| y[i * 10 * n + c] * pi[c]).sum();
+                assert!((yp - t).abs() <= 1e-10 * t.abs().max(1.0), "line {line} row {i}");
+            }
+        }
+    }
+    // Without the option the keys are absent.
+    let out = armctl(&[
+        "dynamics",
+        "--model",
+        "planar_2r",
+        "--states",
+        &fixture("regressor_ur5.jsonl"),
+    ]);
+    assert!(!out.status.success(), "6-joint states on a 2-joint model");
+    let states = temp_file("{\"q\": [0.1, 0.2]}\n");
+    let out = armctl(&[
+        "dynamics",
+        "--model",
+        "planar_2r",
+        "--states",
+        states.to_str().unwrap(),
+    ]);
+    let line: Value =
+        serde_json::from_str(String::from_utf8(out.stdout).unwrap().lines().nth(1).unwrap()).unwrap();
+    assert!(line.get("torque_regressor").is_none() && line.get("dynamic_parameters").is_none());
+    std::fs::remove_file(states).ok();
+}
+
 #[test]
 fn missing_keys_default_to_zero_and_other_keys_are_ignored() {
     let states = temp_file("{\"q\": [0.1, 0.2], \"note\": \"x\"}\n\n{\"q\": [0, 0], \"qd\": [1, 0]}\n");
