@@ -84,16 +84,18 @@ impl Model {
     /// of mass positive semi-definite with its principal moments obeying the
     /// triangle inequality, i.e. a positive semi-definite pseudo-inertia), a
     /// massless body has no first moment, and no movable joint may carry a
-    /// massless subtree. Errors name the body.
+    /// massless subtree. Errors: [`ModelError::ParameterLength`],
+    /// [`ModelError::InvalidParameter`] (naming the parameter and joint),
+    /// [`ModelError::InvalidInertia`] (naming the link, with the
+    /// [`InertiaError`](crate::InertiaError) as its source),
+    /// [`ModelError::MasslessSubtree`]. The armature is kept.
     pub fn with_dynamic_parameters(&self, pi: &[f64]) -> Result<Model, ModelError> {
         let n = self.nv();
         if pi.len() != PARAMETERS_PER_BODY * n {
-            return Err(ModelError::Invalid {
-                what: format!(
-                    "{} inertial parameters given, model '{}' has {n} bodies × {PARAMETERS_PER_BODY}",
-                    pi.len(),
-                    self.name
-                ),
+            return Err(ModelError::ParameterLength {
+                parameter: "dynamic parameters (10 per body)",
+                expected: PARAMETERS_PER_BODY * n,
+                got: pi.len(),
             });
         }
         let mut model = self.clone();
@@ -102,29 +104,30 @@ impl Model {
             let p: &[f64; PARAMETERS_PER_BODY] = pi[PARAMETERS_PER_BODY * k..PARAMETERS_PER_BODY * (k + 1)]
                 .try_into()
                 .expect("slice of length 10");
+            let joint = Some(self.joints[k].name.clone());
             if let Some(c) = p.iter().position(|x| !x.is_finite()) {
-                return Err(ModelError::invalid(
-                    "body",
-                    name,
-                    format!("parameter {} is not finite", BODY_PARAMETER_NAMES[c]),
-                ));
+                return Err(ModelError::InvalidParameter {
+                    parameter: BODY_PARAMETER_NAMES[c],
+                    joint,
+                    value: p[c],
+                    requirement: "finite",
+                });
             }
             let body = parameters_to_body(p);
-            if body.m <= 0.0 && body.h.amax() > 0.0 {
-                return Err(ModelError::invalid(
-                    "body",
-                    name,
-                    format!(
-                        "mass {} kg with a non-zero first moment {:?} kg m is not a rigid body",
-                        body.m,
-                        body.h.as_slice()
-                    ),
-                ));
+            if body.m <= 0.0 {
+                if let Some(c) = (1..4).find(|c| p[*c] != 0.0) {
+                    return Err(ModelError::InvalidParameter {
+                        parameter: BODY_PARAMETER_NAMES[c],
+                        joint,
+                        value: p[c],
+                        requirement: "zero for a massless body (a first moment needs mass)",
+                    });
+                }
             }
             let inertia = Inertia::from_body(&body);
             inertia
                 .validate()
-                .map_err(|e| ModelError::invalid("body", name, e.to_string()))?;
+                .map_err(|e| ModelError::inertia("link", name, e))?;
             model.joints[k].inertia = inertia;
             let jm = &mut model.jm[k];
             jm.inertia = body;

@@ -376,18 +376,59 @@ fn a_model_with_given_parameters_round_trips_and_checks_them() {
     bad[20 + 5] = 10.0; // I_xy of body 3: indefinite
     let e = model.with_dynamic_parameters(bad.as_slice()).unwrap_err();
     assert!(
-        matches!(&e, ModelError::InvalidElement { at, .. } if &at.name == body),
+        matches!(&e, ModelError::InvalidInertia { at, .. } if &at.name == body),
         "{e}"
+    );
+    assert!(
+        std::error::Error::source(&e).is_some(),
+        "the inertia error is the source"
     );
     let mut bad = pi.clone();
     bad[10] = f64::INFINITY;
     let e = model.with_dynamic_parameters(bad.as_slice()).unwrap_err();
-    assert!(e.to_string().contains("parameter m is not finite"), "{e}");
+    let joint2 = model.joints()[1].name.clone();
+    assert!(
+        matches!(&e, ModelError::InvalidParameter { parameter: "m", joint: Some(j), .. } if *j == joint2),
+        "{e}"
+    );
     let mut bad = pi.clone();
     bad[0] = 0.0; // massless body 1 with a first moment
     bad[2] = 0.1;
-    assert!(model.with_dynamic_parameters(bad.as_slice()).is_err());
-    assert!(model.with_dynamic_parameters(&pi.as_slice()[1..]).is_err());
+    let e = model.with_dynamic_parameters(bad.as_slice()).unwrap_err();
+    assert!(
+        matches!(&e, ModelError::InvalidParameter { parameter: "my", .. }),
+        "{e}"
+    );
+    let e = model.with_dynamic_parameters(&pi.as_slice()[1..]).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            ModelError::ParameterLength {
+                expected: 60,
+                got: 59,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    // The armature is kept, and the armature column of the regressor is its convention.
+    let arm = [0.5, 0.4, 0.3, 0.2, 0.1, 0.05];
+    let with_arm = model.with_armature(&arm).unwrap();
+    let kept = with_arm.with_dynamic_parameters(pi.as_slice()).unwrap();
+    assert_eq!(kept.armature(), &arm);
+    let mut d = with_arm.data();
+    let qd = [0.3, -0.2, 0.1, 0.5, -0.4, 0.2];
+    let terms = JointTerms {
+        armature: true,
+        ..JointTerms::NONE
+    };
+    let mut y = DMatrix::zeros(6, terms.columns(&with_arm));
+    torque_regressor_into(&with_arm, &mut d, &q, &qd, &q, terms, y.rows_mut(0, 6)).unwrap();
+    let mut theta = pi.as_slice().to_vec();
+    theta.extend_from_slice(&arm);
+    let tau = rnea(&with_arm, &mut d, &q, &qd, &q).unwrap().clone();
+    let err = (&y * DVector::from_vec(theta) - &tau).amax();
+    assert!(err <= 1e-12 * tau.amax(), "armature column: {err:e}");
     let mut zero = pi.clone();
     for x in zero.rows_mut(50, 10).iter_mut() {
         *x = 0.0;
