@@ -42,6 +42,7 @@ mod rnea;
 mod spatial;
 mod trig;
 mod urdf;
+mod urdf_write;
 
 pub use aba::aba;
 pub use builder::ModelBuilder;
@@ -63,6 +64,7 @@ pub use regressor::{
     PARAMETERS_PER_BODY,
 };
 pub use rnea::{coriolis_times_qd, gravity, rnea, rnea_with_wrench};
+pub use urdf_write::URDF_UNLIMITED;
 
 /// Built-in robots, each documented with its source.
 pub mod robots;
