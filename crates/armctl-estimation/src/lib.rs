@@ -22,6 +22,10 @@
 //!   [`MultiOutputEstimator`] and [`MultiOutputDiagnostics`].
 //! * [`BatchLeastSquares`] — offline least squares on faer (QR or normal
 //!   equations, with a conditioning check) to validate RLS and get θ̂(0).
+//! * [`identification`] (feature `identification`, default) — rigid-body
+//!   parameter identification from `armctl-dynamics`' torque regressor:
+//!   base parameters, weighted LS with %σ, zero-phase filtering and
+//!   differentiation, physically consistent estimates.
 //!
 //! Without the default `std` feature only the fixed-size estimators remain,
 //! and they need no float library (`no_std`, no `libm`). Design decisions:
@@ -58,6 +62,8 @@ mod covariance;
 mod error;
 mod estimator;
 mod guards;
+#[cfg(feature = "identification")]
+pub mod identification;
 mod linalg;
 mod report;
 #[cfg(feature = "std")]
