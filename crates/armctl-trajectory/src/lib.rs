@@ -13,6 +13,9 @@
 //!   frame) and [`PumaIk`] (closed form, eight branches); [`cartesian_to_joint`]
 //!   turns a Cartesian path into a joint path with a [`ConversionReport`];
 //!   [`singularity`] gives Jacobian singular values along a path.
+//! * [`excitation`]: finite Fourier series excitation trajectories for
+//!   identification, optimised for the condition number of the base
+//!   regressor within position, velocity and acceleration limits.
 //! * [`units`]: `inches`, `degrees`, `pounds` → SI, at the edges.
 //! * [`paper`]: the Koivo–Guo and Li–Han reference paths by name, with IK
 //!   seeds; frames and choices in `docs/trajectory.md`.
@@ -25,6 +28,7 @@ pub mod compose;
 pub mod convert;
 pub mod curve;
 pub mod error;
+pub mod excitation;
 pub mod ik;
 pub mod joint;
 pub mod line;
