@@ -60,8 +60,9 @@ pub use kinematics::{
 pub use model::{Frame, FrameId, Joint, JointIndex, JointLimits, JointType, Model};
 pub use parameters::BODY_PARAMETER_NAMES;
 pub use regressor::{
-    slotine_li_regressor, slotine_li_regressor_into, torque_regressor, torque_regressor_into, JointTerms,
-    PARAMETERS_PER_BODY,
+    coriolis_transpose_regressor, coriolis_transpose_regressor_into, momentum_regressor,
+    momentum_regressor_into, slotine_li_regressor, slotine_li_regressor_into, torque_regressor,
+    torque_regressor_into, JointTerms, PARAMETERS_PER_BODY,
 };
 pub use rnea::{coriolis_times_qd, gravity, rnea, rnea_with_wrench};
 pub use urdf_write::URDF_UNLIMITED;

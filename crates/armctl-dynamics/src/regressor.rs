@@ -33,7 +33,7 @@ use nalgebra::{DMatrix, DMatrixViewMut};
 use crate::data::{check_arg, check_data, Data};
 use crate::error::DynamicsError;
 use crate::model::Model;
-use crate::regressor_pass::{any_non_finite, forward_pass, project, SAFE_MOTION};
+use crate::regressor_pass::{any_non_finite, forward_pass, project, Pass, SAFE_MOTION};
 
 /// Inertial parameters per moving body.
 pub const PARAMETERS_PER_BODY: usize = 10;
@@ -100,14 +100,14 @@ fn body_regressor(
     d: &mut Data,
     q: &[f64],
     qd: &[f64],
-    qd_ref: Option<&[f64]>,
     qdd: &[f64],
+    pass: Pass<'_>,
     kernel: &'static str,
 ) -> Result<(), DynamicsError> {
-    let bound = forward_pass(m, &mut d.regressor, q, qd, qd_ref, qdd);
+    let bound = forward_pass(m, &mut d.regressor, q, qd, qdd, pass);
     let n = m.nv();
     let y = d.torque_regressor.as_mut_slice();
-    project(m, &mut d.regressor, y, n);
+    project(m, &mut d.regressor, y, n, pass);
     let unsafe_motion = bound.is_nan() || bound >= SAFE_MOTION;
     if unsafe_motion && any_non_finite(d.torque_regressor.as_slice()) {
         return Err(DynamicsError::NonFiniteResult { kernel });
@@ -145,7 +145,7 @@ pub fn torque_regressor<'d>(
     check_arg(m, "q", q)?;
     check_arg(m, "qd", qd)?;
     check_arg(m, "qdd", qdd)?;
-    body_regressor(m, d, q, qd, None, qdd, "torque_regressor")?;
+    body_regressor(m, d, q, qd, qdd, Pass::Torque, "torque_regressor")?;
     Ok(&d.torque_regressor)
 }
 
@@ -166,7 +166,60 @@ pub fn slotine_li_regressor<'d>(
     check_arg(m, "qd", qd)?;
     check_arg(m, "qd_ref", qd_ref)?;
     check_arg(m, "qdd_ref", qdd_ref)?;
-    body_regressor(m, d, q, qd, Some(qd_ref), qdd_ref, "slotine_li_regressor")?;
+    body_regressor(
+        m,
+        d,
+        q,
+        qd,
+        qdd_ref,
+        Pass::SlotineLi { qd_ref },
+        "slotine_li_regressor",
+    )?;
+    Ok(&d.torque_regressor)
+}
+
+/// Momentum regressor: the generalised momentum M(q) q̇ = Y_p(q, q̇) π
+/// (n × 10·n, body columns only), into `data.torque_regressor`. With
+/// [`coriolis_transpose_regressor`] and the gravity regressor
+/// (`torque_regressor` at q̇ = q̈ = 0) it writes the dynamics without q̈,
+/// τ = d/dt(M q̇) − C(q, q̇)ᵀ q̇ + g(q), which filtered-regressor (composite)
+/// adaptive laws use.
+pub fn momentum_regressor<'d>(
+    m: &Model,
+    d: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+) -> Result<&'d DMatrix<f64>, DynamicsError> {
+    check_data(m, d)?;
+    check_arg(m, "q", q)?;
+    check_arg(m, "qd", qd)?;
+    body_regressor(m, d, q, qd, qd, Pass::Momentum, "momentum_regressor")?;
+    Ok(&d.torque_regressor)
+}
+
+/// C(q, q̇)ᵀ q̇ = ∂T/∂q = Y_c(q, q̇) π (n × 10·n, body columns only), with
+/// C the Christoffel-consistent Coriolis matrix, into
+/// `data.torque_regressor`: ∂T/∂q_i = Σ_{b ∈ subtree(i)} (I_b v_b) ·
+/// X_{b←i}(v_i × S_i), the same subtree transport as the torque regressor
+/// with v_i × S_i in place of S_i.
+pub fn coriolis_transpose_regressor<'d>(
+    m: &Model,
+    d: &'d mut Data,
+    q: &[f64],
+    qd: &[f64],
+) -> Result<&'d DMatrix<f64>, DynamicsError> {
+    check_data(m, d)?;
+    check_arg(m, "q", q)?;
+    check_arg(m, "qd", qd)?;
+    body_regressor(
+        m,
+        d,
+        q,
+        qd,
+        qd,
+        Pass::CoriolisTranspose,
+        "coriolis_transpose_regressor",
+    )?;
     Ok(&d.torque_regressor)
 }
 
@@ -192,14 +245,13 @@ fn check_out(m: &Model, terms: JointTerms, out: &DMatrixViewMut<'_, f64>) -> Res
 }
 
 /// Copies the body columns from `data.torque_regressor` and writes the joint
-/// terms' diagonal blocks.
+/// terms' diagonal blocks; `value(j)` gives joint j's (armature, viscous,
+/// Coulomb) column entries.
 fn write_out(
     m: &Model,
     d: &Data,
     terms: JointTerms,
-    rate: &[f64],
-    accel: &[f64],
-    qd: &[f64],
+    value: impl Fn(usize) -> [f64; 3],
     out: &mut DMatrixViewMut<'_, f64>,
 ) {
     let n = m.nv();
@@ -212,23 +264,26 @@ fn write_out(
     out.columns_mut(nb, per * n).fill(0.0);
     for j in 0..n {
         let mut c = nb + per * j;
-        if terms.armature {
-            out[(j, c)] = accel[j];
-            c += 1;
+        for (on, v) in [terms.armature, terms.viscous, terms.coulomb]
+            .into_iter()
+            .zip(value(j))
+        {
+            if on {
+                out[(j, c)] = v;
+                c += 1;
+            }
         }
-        if terms.viscous {
-            out[(j, c)] = rate[j];
-            c += 1;
-        }
-        if terms.coulomb {
-            out[(j, c)] = if qd[j] > 0.0 {
-                1.0
-            } else if qd[j] < 0.0 {
-                -1.0
-            } else {
-                0.0
-            };
-        }
+    }
+}
+
+/// sign(x), 0 at 0.
+fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
     }
 }
 
@@ -248,7 +303,7 @@ pub fn torque_regressor_into(
 ) -> Result<(), DynamicsError> {
     check_out(m, terms, &out)?;
     torque_regressor(m, d, q, qd, qdd)?;
-    write_out(m, d, terms, qd, qdd, qd, &mut out);
+    write_out(m, d, terms, |j| [qdd[j], qd[j], sign(qd[j])], &mut out);
     Ok(())
 }
 
@@ -269,6 +324,42 @@ pub fn slotine_li_regressor_into(
 ) -> Result<(), DynamicsError> {
     check_out(m, terms, &out)?;
     slotine_li_regressor(m, d, q, qd, qd_ref, qdd_ref)?;
-    write_out(m, d, terms, qd_ref, qdd_ref, qd, &mut out);
+    write_out(m, d, terms, |j| [qdd_ref[j], qd_ref[j], sign(qd[j])], &mut out);
+    Ok(())
+}
+
+/// The momentum regressor with optional per-joint columns (armature · q̇;
+/// the friction columns are zero: friction stores no momentum), into `out`
+/// (n × `terms.columns(model)`). Also leaves the body columns in
+/// `data.torque_regressor`.
+pub fn momentum_regressor_into(
+    m: &Model,
+    d: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    terms: JointTerms,
+    mut out: DMatrixViewMut<'_, f64>,
+) -> Result<(), DynamicsError> {
+    check_out(m, terms, &out)?;
+    momentum_regressor(m, d, q, qd)?;
+    write_out(m, d, terms, |j| [qd[j], 0.0, 0.0], &mut out);
+    Ok(())
+}
+
+/// The C(q, q̇)ᵀ q̇ regressor with per-joint columns (all zero: neither the
+/// armature nor friction enter ∂T/∂q of the links), into `out`
+/// (n × `terms.columns(model)`). Also leaves the body columns in
+/// `data.torque_regressor`.
+pub fn coriolis_transpose_regressor_into(
+    m: &Model,
+    d: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    terms: JointTerms,
+    mut out: DMatrixViewMut<'_, f64>,
+) -> Result<(), DynamicsError> {
+    check_out(m, terms, &out)?;
+    coriolis_transpose_regressor(m, d, q, qd)?;
+    write_out(m, d, terms, |_| [0.0; 3], &mut out);
     Ok(())
 }

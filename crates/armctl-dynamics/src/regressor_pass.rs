@@ -336,50 +336,91 @@ fn amax(m: &M6) -> f64 {
     m.iter().fold(0.0f64, |acc, x| acc.max(x.abs()))
 }
 
-/// The forward pass: velocities and accelerations of every body (and the
-/// reference velocities for Slotine–Li), then the column forces. Returns
-/// the largest |entry| of those motions (NaN-propagating), for the overflow
-/// check.
+/// Which linear-in-π quantity a pass computes.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Pass<'a> {
+    /// τ = M q̈ + C q̇ + g (body forces f = I a + v ×* I v).
+    Torque,
+    /// M q̈_r + C(q, q̇) q̇_r + g (f = I a_r + B(v) v_r).
+    SlotineLi {
+        /// q̇_r.
+        qd_ref: &'a [f64],
+    },
+    /// The generalised momentum M(q) q̇ (body "forces" I v).
+    Momentum,
+    /// C(q, q̇)ᵀ q̇ = ∂T/∂q (momenta I v paired with ∂v/∂q).
+    CoriolisTranspose,
+}
+
+/// Column forces of the momentum I v: mass (0, v), first moment e_j
+/// (e_j × v, ω × e_j), rotational inertia entry e (L_e ω, 0).
+#[inline(always)]
+fn momentum_columns(v: &M6, out: &mut BodyColumns) {
+    let (wx, wy, wz) = (v[0], v[1], v[2]);
+    let (vx, vy, vz) = (v[3], v[4], v[5]);
+    out.w = [
+        [0.0, 0.0, vz, -vy, wx, wy, 0.0, wz, 0.0, 0.0],
+        [0.0, -vz, 0.0, vx, 0.0, wx, wy, 0.0, wz, 0.0],
+        [0.0, vy, -vx, 0.0, 0.0, 0.0, 0.0, wx, wy, wz],
+    ];
+    out.v = [[vx, 0.0, -wz, wy], [vy, wz, 0.0, -wx], [vz, -wy, wx, 0.0]];
+}
+
+/// The forward pass: velocities (and, for the force passes, accelerations,
+/// and reference velocities for Slotine–Li) of every body, then the column
+/// forces. `qdd` is q̈ (q̈_r for Slotine–Li), unused by the momentum passes.
+/// Returns the largest |entry| of those motions (NaN-propagating), for the
+/// overflow check.
 pub(crate) fn forward_pass(
     m: &Model,
     ws: &mut RegressorScratch,
     q: &[f64],
     qd: &[f64],
-    qd_ref: Option<&[f64]>,
     qdd: &[f64],
+    pass: Pass<'_>,
 ) -> f64 {
     let g = m.gravity;
     let a0: M6 = [0.0, 0.0, 0.0, -g.x, -g.y, -g.z];
     let mut bound = 0.0f64;
+    let forces = matches!(pass, Pass::Torque | Pass::SlotineLi { .. });
     for (i, jm) in m.jm.iter().enumerate() {
         let x = Link::new(jm, q[i]);
         ws.x[i] = x;
-        let (mut v, mut a, vrp) = if jm.parent == NO_PARENT {
-            ([0.0; 6], x.inv_motion(&a0), [0.0; 6])
+        let p = jm.parent;
+        let mut v = if p == NO_PARENT {
+            [0.0; 6]
         } else {
-            let p = jm.parent;
-            (x.inv_motion(&ws.v[p]), x.inv_motion(&ws.a[p]), ws.vr[p])
+            x.inv_motion(&ws.v[p])
         };
         add_s(jm, &mut v, qd[i]);
-        let rate = qd_ref.map_or(qd[i], |r| r[i]);
+        ws.v[i] = v;
+        bound = bound.max(amax(&v));
+        if !forces {
+            momentum_columns(&v, &mut ws.cols[i]);
+            continue;
+        }
+        let mut a = x.inv_motion(if p == NO_PARENT { &a0 } else { &ws.a[p] });
+        let rate = match pass {
+            Pass::SlotineLi { qd_ref } => qd_ref[i],
+            _ => qd[i],
+        };
         add_v_cross_s(jm, &mut a, &v, rate);
         add_s(jm, &mut a, qdd[i]);
-        ws.v[i] = v;
         ws.a[i] = a;
-        bound = bound.max(amax(&v)).max(amax(&a));
-        match qd_ref {
-            None => torque_columns(&v, &a, &mut ws.cols[i]),
-            Some(r) => {
-                let mut vr = if jm.parent == NO_PARENT {
+        bound = bound.max(amax(&a));
+        match pass {
+            Pass::SlotineLi { qd_ref } => {
+                let mut vr = if p == NO_PARENT {
                     [0.0; 6]
                 } else {
-                    x.inv_motion(&vrp)
+                    x.inv_motion(&ws.vr[p])
                 };
-                add_s(jm, &mut vr, r[i]);
+                add_s(jm, &mut vr, qd_ref[i]);
                 ws.vr[i] = vr;
                 bound = bound.max(amax(&vr));
                 ws.cols[i] = slotine_li_columns(&v, &vr, &a);
             }
+            _ => torque_columns(&v, &a, &mut ws.cols[i]),
         }
     }
     bound
@@ -441,7 +482,7 @@ fn store(y: &mut [f64], ld: usize, i: usize, k: usize, vals: &[f64; PARAMETERS_P
 /// The backward part: every joint's subspace moved down its subtree and
 /// paired with the column forces; zeros outside the subtree. `y` is
 /// column-major with `ld` rows.
-pub(crate) fn project(m: &Model, ws: &mut RegressorScratch, y: &mut [f64], ld: usize) {
+pub(crate) fn project(m: &Model, ws: &mut RegressorScratch, y: &mut [f64], ld: usize, pass: Pass<'_>) {
     let n = m.jm.len();
     for (k, end) in ws.subtree_end.iter_mut().enumerate() {
         *end = k + 1;
@@ -452,16 +493,25 @@ pub(crate) fn project(m: &Model, ws: &mut RegressorScratch, y: &mut [f64], ld: u
             ws.subtree_end[p] = ws.subtree_end[p].max(ws.subtree_end[k]);
         }
     }
+    // ∂T/∂q_i pairs the momenta with ∂v_b/∂q_i = X_{b←i} (v_i × S_i)
+    // instead of X_{b←i} S_i: the same transport, another start vector.
+    let velocity_cross = matches!(pass, Pass::CoriolisTranspose);
     // One contiguous fill (a memset) is cheaper than strided zero stores
     // outside each subtree.
     y.fill(0.0);
     for (i, jm) in m.jm.iter().enumerate() {
         let end = ws.subtree_end[i];
-        store(y, ld, i, i, &pair_own(jm, &ws.cols[i]));
         let mut si = [0.0; 6];
-        add_s(jm, &mut si, 1.0);
+        if velocity_cross {
+            let v = ws.v[i];
+            add_v_cross_s(jm, &mut si, &v, 1.0);
+            store(y, ld, i, i, &pair(&si, &ws.cols[i]));
+        } else {
+            add_s(jm, &mut si, 1.0);
+            store(y, ld, i, i, &pair_own(jm, &ws.cols[i]));
+        }
         ws.s[i] = si;
-        let ax = aligned(jm.axis);
+        let ax = if velocity_cross { None } else { aligned(jm.axis) };
         for k in i + 1..end {
             let p = m.jm[k].parent;
             let s = match ax {

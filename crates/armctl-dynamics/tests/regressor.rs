@@ -7,9 +7,10 @@
 mod common;
 
 use armctl_dynamics::{
-    coriolis_matrix, crba, gravity, rnea, robots, slotine_li_regressor, slotine_li_regressor_into,
-    torque_regressor, torque_regressor_into, DynamicsError, JointTerms, Model, ModelError,
-    PARAMETERS_PER_BODY,
+    coriolis_matrix, coriolis_transpose_regressor, coriolis_transpose_regressor_into, crba, gravity,
+    kinetic_energy, momentum_regressor, momentum_regressor_into, rnea, robots, slotine_li_regressor,
+    slotine_li_regressor_into, torque_regressor, torque_regressor_into, DynamicsError, JointTerms, Model,
+    ModelError, PARAMETERS_PER_BODY,
 };
 use nalgebra::{DMatrix, DVector};
 
@@ -435,4 +436,76 @@ fn a_model_with_given_parameters_round_trips_and_checks_them() {
     }
     let e = model.with_dynamic_parameters(zero.as_slice()).unwrap_err();
     assert!(matches!(e, ModelError::MasslessSubtree { .. }), "{e}");
+}
+
+/// M q̇ = Y_p π and Cᵀ q̇ = ∂T/∂q = Y_c π on every robot: against CRBA, the
+/// transposed Christoffel Coriolis matrix, and central differences of the
+/// kinetic energy in q (an independent route).
+#[test]
+fn momentum_and_coriolis_transpose_regressors() {
+    let mut rng = Rng(17);
+    for model in all_robots() {
+        let n = model.nv();
+        let pi = model.dynamic_parameters();
+        let mut d = model.data();
+        let (mut worst_p, mut worst_c, mut worst_fd) = (0.0f64, 0.0f64, 0.0f64);
+        for _ in 0..16 {
+            let (q, qd) = (rng.vec(n, -3.0, 3.0), rng.vec(n, -2.0, 2.0));
+            let v = DVector::from_column_slice(&qd);
+            let yp = momentum_regressor(&model, &mut d, &q, &qd).unwrap().clone();
+            let m = crba(&model, &mut d, &q).unwrap().clone();
+            worst_p = worst_p.max(rel((&yp * &pi).as_slice(), (&m * &v).as_slice()));
+            let yc = coriolis_transpose_regressor(&model, &mut d, &q, &qd)
+                .unwrap()
+                .clone();
+            let c = coriolis_matrix(&model, &mut d, &q, &qd).unwrap().clone();
+            let want = c.transpose() * &v;
+            worst_c = worst_c.max(rel((&yc * &pi).as_slice(), want.as_slice()));
+            let h = 1e-6;
+            let fd: Vec<f64> = (0..n)
+                .map(|i| {
+                    let mut qp = q.clone();
+                    let mut qm = q.clone();
+                    qp[i] += h;
+                    qm[i] -= h;
+                    let tp = kinetic_energy(&model, &mut d, &qp, &qd).unwrap();
+                    let tm = kinetic_energy(&model, &mut d, &qm, &qd).unwrap();
+                    (tp - tm) / (2.0 * h)
+                })
+                .collect();
+            let scale = want.amax().max(1e-3);
+            let err = (&yc * &pi)
+                .iter()
+                .zip(&fd)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            worst_fd = worst_fd.max(err / scale);
+        }
+        eprintln!(
+            "{}: M q̇ {worst_p:e}, Cᵀq̇ {worst_c:e}, ∂T/∂q by differences {worst_fd:e}",
+            model.name()
+        );
+        assert!(worst_p <= 1e-12 && worst_c <= 1e-11, "{}", model.name());
+        assert!(worst_fd <= 1e-6, "{}: {worst_fd:e}", model.name());
+    }
+    // Armature: (M + diag a) q̇ with the armature column; no friction momentum.
+    let model = common::ur5()
+        .with_armature(&[0.5, 0.4, 0.3, 0.2, 0.1, 0.05])
+        .unwrap();
+    let mut d = model.data();
+    let (q, qd) = ([0.1, -0.5, 0.8, 0.0, 0.3, -1.0], [0.3, -0.2, 0.1, 0.5, -0.4, 0.2]);
+    let mut y = DMatrix::zeros(6, JointTerms::ALL.columns(&model));
+    momentum_regressor_into(&model, &mut d, &q, &qd, JointTerms::ALL, y.rows_mut(0, 6)).unwrap();
+    let mut theta = model.dynamic_parameters().as_slice().to_vec();
+    for j in 0..6 {
+        theta.extend_from_slice(&[model.armature()[j], 7.0, 9.0]);
+    }
+    let theta = DVector::from_vec(theta);
+    let mut m = crba(&model, &mut d, &q).unwrap().clone(); // includes the armature
+    let want = &m * DVector::from_column_slice(&qd);
+    assert!((&y * &theta - &want).amax() <= 1e-12 * want.amax());
+    coriolis_transpose_regressor_into(&model, &mut d, &q, &qd, JointTerms::ALL, y.rows_mut(0, 6)).unwrap();
+    m = coriolis_matrix(&model, &mut d, &q, &qd).unwrap().transpose();
+    let want = &m * DVector::from_column_slice(&qd);
+    assert!((&y * &theta - &want).amax() <= 1e-12 * want.amax().max(1.0));
 }

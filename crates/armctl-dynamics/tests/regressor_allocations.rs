@@ -11,7 +11,9 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use armctl_dynamics::{
-    slotine_li_regressor, slotine_li_regressor_into, torque_regressor, torque_regressor_into, JointTerms,
+    coriolis_transpose_regressor, coriolis_transpose_regressor_into, momentum_regressor,
+    momentum_regressor_into, slotine_li_regressor, slotine_li_regressor_into, torque_regressor,
+    torque_regressor_into, JointTerms,
 };
 use nalgebra::DMatrix;
 
@@ -70,6 +72,22 @@ fn regressors_do_not_allocate() {
                 count(|| {
                     slotine_li_regressor_into(&m, &mut d, &q, &qd, &qdd, &qd, terms, out.rows_mut(0, n))
                 }),
+            ),
+            (
+                "momentum_regressor",
+                count(|| momentum_regressor(&m, &mut d, &q, &qd).map(|_| ())),
+            ),
+            (
+                "coriolis_transpose_regressor",
+                count(|| coriolis_transpose_regressor(&m, &mut d, &q, &qd).map(|_| ())),
+            ),
+            (
+                "momentum_regressor_into",
+                count(|| momentum_regressor_into(&m, &mut d, &q, &qd, terms, out.rows_mut(0, n))),
+            ),
+            (
+                "coriolis_transpose_regressor_into",
+                count(|| coriolis_transpose_regressor_into(&m, &mut d, &q, &qd, terms, out.rows_mut(0, n))),
             ),
         ];
         for (name, (allocs, result)) in checks {
