@@ -13,6 +13,7 @@ USAGE:
     cargo xtask reproduce [--quick] [--out DIR] [--only ID...] [--jobs N] [--no-progress]
     cargo xtask list
     cargo xtask gains
+    cargo xtask drives
     cargo xtask fuzz [--seconds N] [--target T]... [--update-corpus]
 
 reproduce  runs both papers' experiments and writes REPORT.md, summary.json,
@@ -21,6 +22,8 @@ reproduce  runs both papers' experiments and writes REPORT.md, summary.json,
            reported as FAIL, not an error); 2 on bad usage or unwritable output.
 list       prints the experiment ids.
 gains      prints the scenario gains by the rules of xtask/src/gains.rs.
+drives     derives the Stanford arm's DC-motor preset for the Koivo–Guo line
+           (xtask/src/drives.rs) and prints it with the shipped preset's margins.
 fuzz       runs the AFL++ fuzz targets of crates/armctl-fuzz (docs/fuzzing.md).";
 
 fn parse(args: &[String]) -> Result<xtask::Options, String> {
@@ -72,6 +75,16 @@ fn main() -> ExitCode {
             }
             Err(e) => {
                 eprintln!("xtask: error: {e}");
+                ExitCode::FAILURE
+            }
+        },
+        Some("drives") => match xtask::drives::koivo_guo_line_demand() {
+            Ok(demand) => {
+                print!("{}", xtask::drives::report(&demand));
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("xtask: error: {}", armctl_scenario::error_chain(&e));
                 ExitCode::FAILURE
             }
         },

@@ -7,7 +7,7 @@
 use crate::io::Messages;
 use crate::outdir::OutDir;
 use crate::CliError;
-use armctl_scenario::sweep;
+use armctl_scenario::{error_chain, sweep, Builder, ProgressBar};
 use std::path::PathBuf;
 
 /// Arguments of `armctl sweep`.
@@ -35,16 +35,13 @@ pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
         crate::run::check_readable(f)?;
     }
     let out = OutDir::prepare(&out, force)?;
-    let jobs = sweep::jobs_from_files(&files).map_err(CliError::input)?;
+    let jobs = sweep::jobs_from_files(&files).map_err(|e| CliError::input(error_chain(&e)))?;
     if jobs.is_empty() {
         return Err(CliError::input("the sweep has no runs"));
     }
-    let bar = std::sync::Mutex::new(crate::run::ProgressBar::new("sweep", msg.progress()));
-    let rows = sweep::run_jobs(&jobs, &|done, total| {
-        if let Ok(mut b) = bar.lock() {
-            b.draw(done, total);
-        }
-    });
+    let bar = ProgressBar::new("sweep", jobs.len(), msg.progress());
+    let rows = sweep::run_jobs(&Builder::new(), &jobs, Some(&bar));
+    bar.close();
     let mut table = out.create("summary.csv")?;
     table.write_str(&sweep::table_csv(&rows))?;
     out.commit("summary.csv", table)?;
@@ -52,7 +49,7 @@ pub fn main(args: SweepArgs, msg: Messages) -> Result<(), CliError> {
         .iter()
         .map(|r| match &r.result {
             Ok(s) => serde_json::to_value(s).unwrap_or(serde_json::Value::Null),
-            Err(e) => serde_json::json!({"name": r.job.label, "status": "invalid", "error": e}),
+            Err(e) => serde_json::json!({"name": r.job.label, "status": "invalid", "error": error_chain(e)}),
         })
         .collect();
     let text = serde_json::to_string_pretty(&summaries).map_err(|e| CliError::io("summary.json", e))?;

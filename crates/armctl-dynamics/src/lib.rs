@@ -69,3 +69,4 @@ pub use urdf_write::URDF_UNLIMITED;
 
 /// Built-in robots, each documented with its source.
 pub mod robots;
+pub mod units;
