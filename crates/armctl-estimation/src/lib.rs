@@ -20,6 +20,11 @@
 //!   zeros, e.g. the block-MIMO model of Koivo–Guo (25)–(28)
 //!   ([`StructuredRls::koivo_guo_block`]); both behind
 //!   [`MultiOutputEstimator`] and [`MultiOutputDiagnostics`].
+//! * Vector-output samples on the single-output [`Rls`]: q rows y = Y θ
+//!   sharing one θ (e.g. all joint torques of an arm and its regressor),
+//!   forgetting once per sample ([`Rls::update_rows`]), and the
+//!   covariance-scaled step a composite adaptive law adds
+//!   ([`Rls::step_along_covariance`]).
 //! * [`BatchLeastSquares`] — offline least squares on faer (QR or normal
 //!   equations, with a conditioning check) to validate RLS and get θ̂(0).
 //! * [`identification`] (feature `identification`, default) — rigid-body
@@ -71,6 +76,7 @@ mod structured;
 mod traits;
 mod ud;
 mod update;
+mod vector_output;
 
 #[cfg(feature = "batch")]
 pub use batch::{BatchLeastSquares, BatchMethod, BatchOptions, BatchSolution};

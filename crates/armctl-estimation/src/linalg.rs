@@ -156,7 +156,6 @@ impl Forget {
     /// sample of q rows is R(k) = μ R(k−1) + Σ φᵢφᵢᵀ (forgetting once per
     /// sample, not once per row). The trace cannot grow in such a step, so no
     /// ceiling is needed.
-    #[allow(dead_code)] // the multi-row (vector-output) update builds on it
     pub(crate) fn unit() -> Self {
         Self::new(Forgetting::Exponential, 1.0, f64::INFINITY)
     }
