@@ -3,6 +3,9 @@
 //! - [`LiHanController`]: the Li–Han Lyapunov Cartesian law (14) with a
 //!   constant or the nonlinear gain (18), position-only or full pose, and
 //!   the Lyapunov function (15) as [`lyapunov`].
+//! - [`SlotineLi`]: the Slotine–Li adaptive controller on the rigid-body
+//!   regressor, τ = Y(q, q̇, q̇_r, q̈_r) θ̂ − K_D s, θ̂̇ = −Γ Yᵀ s, with its
+//!   Lyapunov function.
 //! - [`SisoStc`] / [`BlockStc`]: the Koivo–Guo self-tuning controllers,
 //!   decentralised (22)–(24) and block MIMO (25)–(30).
 //! - Baselines: [`JointPd`] (PD, PD + gravity), [`ComputedTorque`],
@@ -47,6 +50,7 @@ pub mod cartesian;
 pub mod interface;
 pub mod li_han;
 pub mod motor;
+pub mod slotine_li;
 pub mod stc;
 mod util;
 
@@ -57,6 +61,7 @@ pub use cartesian::TaskSpace;
 pub use interface::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
 pub use li_han::{lyapunov, GravityCompensation, LiHanConfig, LiHanController, LiHanGain, Lyapunov};
 pub use motor::{InverseMotorTerms, MotorParameters, MotorPreset, TorqueToVoltage, VoltageToTorque};
+pub use slotine_li::{relative_gamma, SlotineLi, SlotineLiConfig};
 pub use stc::{
     koivo_guo_law, BlockStc, BlockStcConfig, BlockWeight, DegeneratePolicy, EpsilonPolicy, GainFloor,
     SisoStc, SisoStcConfig, VelocityReference,

@@ -136,6 +136,16 @@ fn every_controller_steps_without_allocating() {
             )
             .unwrap(),
         ),
+        Box::new(
+            SlotineLi::new(
+                model.scale_masses(1.5).unwrap(),
+                SlotineLiConfig {
+                    terms: armctl_dynamics::JointTerms::ALL,
+                    ..SlotineLiConfig::new(t, vec![5.0; n], vec![20.0; n], 0.1)
+                },
+            )
+            .unwrap(),
+        ),
         Box::new(SisoStc::new(n, SisoStcConfig::guarded(0.016, n)).unwrap()),
         Box::new(BlockStc::new(BlockStcConfig::guarded(0.016)).unwrap()),
     ];

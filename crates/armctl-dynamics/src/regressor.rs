@@ -28,7 +28,7 @@
 //! the convention of RNEA with armature), viscous (F_v,i q̇_i) and Coulomb
 //! (F_c,i sign q̇_i) friction.
 
-use nalgebra::{DMatrix, DMatrixViewMut};
+use nalgebra::{DMatrix, DMatrixViewMut, DVector};
 
 use crate::data::{check_arg, check_data, Data};
 use crate::error::DynamicsError;
@@ -91,6 +91,44 @@ impl JointTerms {
             }
         }
         names
+    }
+
+    /// The full parameter vector of `model` for these columns: its
+    /// [`Model::dynamic_parameters`], then per joint its armature, `viscous`
+    /// and `coulomb` (N m s/rad, N m) where these terms ask for them (the
+    /// model stores no friction, so the caller gives it; zeros for none).
+    ///
+    /// Errors: [`DynamicsError::DimensionMismatch`] if `viscous` or
+    /// `coulomb` is not one value per joint.
+    pub fn parameters(
+        &self,
+        model: &Model,
+        viscous: &[f64],
+        coulomb: &[f64],
+    ) -> Result<DVector<f64>, DynamicsError> {
+        let n = model.nv();
+        for (argument, v) in [("viscous", viscous), ("coulomb", coulomb)] {
+            if v.len() != n {
+                return Err(DynamicsError::DimensionMismatch {
+                    argument,
+                    expected: n,
+                    got: v.len(),
+                });
+            }
+        }
+        let mut pi = model.dynamic_parameters().as_slice().to_vec();
+        for j in 0..n {
+            for (on, v) in [
+                (self.armature, model.armature()[j]),
+                (self.viscous, viscous[j]),
+                (self.coulomb, coulomb[j]),
+            ] {
+                if on {
+                    pi.push(v);
+                }
+            }
+        }
+        Ok(DVector::from_vec(pi))
     }
 }
 

@@ -148,18 +148,8 @@ impl IdentificationData {
                 });
             }
         }
-        let mut pi: Vec<f64> = model.dynamic_parameters().iter().copied().collect();
-        for j in 0..n {
-            if terms.armature {
-                pi.push(model.armature()[j]);
-            }
-            if terms.viscous {
-                pi.push(viscous[j]);
-            }
-            if terms.coulomb {
-                pi.push(coulomb[j]);
-            }
-        }
-        Ok(nalgebra::DVector::from_vec(pi))
+        terms
+            .parameters(model, viscous, coulomb)
+            .map_err(|source| IdentificationError::Regressor { sample: 0, source })
     }
 }
