@@ -170,6 +170,12 @@ impl Builder {
     }
 }
 
+/// The robot a scenario names in `[robot]` (built-in or URDF, its tip
+/// applied), without building the rest: e.g. to learn its joint count.
+pub fn robot_model(loaded: &Loaded) -> Result<Model, ScenarioError> {
+    robot::model(loaded)
+}
+
 /// Builds a scenario with the built-in controllers ([`Builder::build`]).
 pub fn build(loaded: &Loaded) -> Result<Built, ScenarioError> {
     Builder::new().build(loaded)
