@@ -90,18 +90,20 @@ impl Controller for JointPd {
         reference: &Reference,
         command: &mut [f64],
     ) -> Result<(), ControlError> {
-        let n = self.dof();
-        util::check_command(command, n)?;
-        util::check_measurement(m, n)?;
-        let r = joint_target(reference, n)?;
-        for j in 0..n {
-            command[j] = self.kp[j] * (r.q[j] - m.q[j]) + self.kv[j] * (r.qd[j] - m.qd[j]);
-        }
-        if let Some((model, data)) = self.gravity.as_mut() {
-            let g = dynamics::gravity(model, data, m.q.as_slice()).map_err(util::model_error(m.t))?;
-            command.iter_mut().zip(g.iter()).for_each(|(c, g)| *c += g);
-        }
-        util::check_finite_command(m.t, command)
+        util::zeroed_on_error(command, |command| {
+            let n = self.dof();
+            util::check_command(command, n)?;
+            util::check_measurement(m, n)?;
+            let r = joint_target(reference, n)?;
+            for j in 0..n {
+                command[j] = self.kp[j] * (r.q[j] - m.q[j]) + self.kv[j] * (r.qd[j] - m.qd[j]);
+            }
+            if let Some((model, data)) = self.gravity.as_mut() {
+                let g = dynamics::gravity(model, data, m.q.as_slice()).map_err(util::model_error(m.t))?;
+                command.iter_mut().zip(g.iter()).for_each(|(c, g)| *c += g);
+            }
+            util::check_finite_command(m.t, command)
+        })
     }
 }
 
@@ -157,23 +159,25 @@ impl Controller for ComputedTorque {
         reference: &Reference,
         command: &mut [f64],
     ) -> Result<(), ControlError> {
-        let n = self.dof();
-        util::check_command(command, n)?;
-        util::check_measurement(m, n)?;
-        let r = joint_target(reference, n)?;
-        for j in 0..n {
-            self.accel[j] = r.qdd[j] + self.kv[j] * (r.qd[j] - m.qd[j]) + self.kp[j] * (r.q[j] - m.q[j]);
-        }
-        let tau = dynamics::rnea(
-            &self.model,
-            &mut self.data,
-            m.q.as_slice(),
-            m.qd.as_slice(),
-            &self.accel,
-        )
-        .map_err(util::model_error(m.t))?;
-        command.copy_from_slice(tau.as_slice());
-        util::check_finite_command(m.t, command)
+        util::zeroed_on_error(command, |command| {
+            let n = self.dof();
+            util::check_command(command, n)?;
+            util::check_measurement(m, n)?;
+            let r = joint_target(reference, n)?;
+            for j in 0..n {
+                self.accel[j] = r.qdd[j] + self.kv[j] * (r.qd[j] - m.qd[j]) + self.kp[j] * (r.q[j] - m.q[j]);
+            }
+            let tau = dynamics::rnea(
+                &self.model,
+                &mut self.data,
+                m.q.as_slice(),
+                m.qd.as_slice(),
+                &self.accel,
+            )
+            .map_err(util::model_error(m.t))?;
+            command.copy_from_slice(tau.as_slice());
+            util::check_finite_command(m.t, command)
+        })
     }
 }
 
@@ -266,58 +270,60 @@ impl Controller for ResolvedRate {
         reference: &Reference,
         command: &mut [f64],
     ) -> Result<(), ControlError> {
-        let (n, t) = (self.n, m.t);
-        util::check_command(command, n)?;
-        util::check_measurement(m, n)?;
-        let target = *self.kin.target(t, reference)?;
-        self.kin.update(m, &target)?;
-        if !self.started {
-            self.q_ref.copy_from_slice(m.q.as_slice());
-            self.started = true;
-        }
-        let dim = self.cfg.space.dim();
-        let mut xdot = Vector6::zeros();
-        xdot.fixed_rows_mut::<3>(0).copy_from(&target.velocity);
-        xdot.fixed_rows_mut::<3>(3).copy_from(&target.angular_velocity);
-        let mut w = [0.0; 6];
-        for r in 0..dim {
-            w[r] = xdot[r] - self.cfg.task_gain * self.kin.error[r];
-        }
-        // (J Jᵀ + λ² I) y = ẋ_cmd, then q̇_r = Jᵀ y.
-        let j = &self.kin.data.jacobian;
-        let lambda2 = self.cfg.damping * self.cfg.damping;
-        for a in 0..dim {
-            for b in 0..=a {
-                let mut s = 0.0;
-                for c in 0..n {
-                    s += j[(a, c)] * j[(b, c)];
-                }
-                self.gram[(a, b)] = s + if a == b { lambda2 } else { 0.0 };
+        util::zeroed_on_error(command, |command| {
+            let (n, t) = (self.n, m.t);
+            util::check_command(command, n)?;
+            util::check_measurement(m, n)?;
+            let target = *self.kin.target(t, reference)?;
+            self.kin.update(m, &target)?;
+            if !self.started {
+                self.q_ref.copy_from_slice(m.q.as_slice());
+                self.started = true;
             }
-        }
-        if !util::cholesky_in_place(&mut self.gram, dim) {
-            return Err(ControlError::DegenerateLaw {
-                t,
-                joint: 0,
-                what: "J Jᵀ + λ² I not positive definite (singular Jacobian with zero damping)",
-            });
-        }
-        util::cholesky_solve(&self.gram, dim, &mut w[..dim]);
-        let mut y = Vector6::zeros();
-        y.as_mut_slice()[..dim].copy_from_slice(&w[..dim]);
-        self.qd_ref.iter_mut().for_each(|v| *v = 0.0);
-        self.kin.add_jt_times(&y, 1.0, &mut self.qd_ref);
-        for c in 0..n {
-            command[c] =
-                self.cfg.kp[c] * (self.q_ref[c] - m.q[c]) + self.cfg.kv[c] * (self.qd_ref[c] - m.qd[c]);
-            self.q_ref[c] += self.cfg.period * self.qd_ref[c];
-        }
-        if self.cfg.gravity {
-            let g = dynamics::gravity(&self.kin.model, &mut self.kin.data, m.q.as_slice())
-                .map_err(util::model_error(t))?;
-            command.iter_mut().zip(g.iter()).for_each(|(c, g)| *c += g);
-        }
-        util::check_finite_command(t, command)
+            let dim = self.cfg.space.dim();
+            let mut xdot = Vector6::zeros();
+            xdot.fixed_rows_mut::<3>(0).copy_from(&target.velocity);
+            xdot.fixed_rows_mut::<3>(3).copy_from(&target.angular_velocity);
+            let mut w = [0.0; 6];
+            for r in 0..dim {
+                w[r] = xdot[r] - self.cfg.task_gain * self.kin.error[r];
+            }
+            // (J Jᵀ + λ² I) y = ẋ_cmd, then q̇_r = Jᵀ y.
+            let j = &self.kin.data.jacobian;
+            let lambda2 = self.cfg.damping * self.cfg.damping;
+            for a in 0..dim {
+                for b in 0..=a {
+                    let mut s = 0.0;
+                    for c in 0..n {
+                        s += j[(a, c)] * j[(b, c)];
+                    }
+                    self.gram[(a, b)] = s + if a == b { lambda2 } else { 0.0 };
+                }
+            }
+            if !util::cholesky_in_place(&mut self.gram, dim) {
+                return Err(ControlError::DegenerateLaw {
+                    t,
+                    joint: 0,
+                    what: "J Jᵀ + λ² I not positive definite (singular Jacobian with zero damping)",
+                });
+            }
+            util::cholesky_solve(&self.gram, dim, &mut w[..dim]);
+            let mut y = Vector6::zeros();
+            y.as_mut_slice()[..dim].copy_from_slice(&w[..dim]);
+            self.qd_ref.iter_mut().for_each(|v| *v = 0.0);
+            self.kin.add_jt_times(&y, 1.0, &mut self.qd_ref);
+            for c in 0..n {
+                command[c] =
+                    self.cfg.kp[c] * (self.q_ref[c] - m.q[c]) + self.cfg.kv[c] * (self.qd_ref[c] - m.qd[c]);
+                self.q_ref[c] += self.cfg.period * self.qd_ref[c];
+            }
+            if self.cfg.gravity {
+                let g = dynamics::gravity(&self.kin.model, &mut self.kin.data, m.q.as_slice())
+                    .map_err(util::model_error(t))?;
+                command.iter_mut().zip(g.iter()).for_each(|(c, g)| *c += g);
+            }
+            util::check_finite_command(t, command)
+        })
     }
 }
 
@@ -408,97 +414,100 @@ impl Controller for OperationalSpace {
         reference: &Reference,
         command: &mut [f64],
     ) -> Result<(), ControlError> {
-        let (n, t) = (self.n, m.t);
-        util::check_command(command, n)?;
-        util::check_measurement(m, n)?;
-        let target = *self.kin.target(t, reference)?;
-        let (q, qd) = (m.q.as_slice(), m.qd.as_slice());
-        let err = util::model_error(t);
-        let dim = self.cfg.space.dim();
+        util::zeroed_on_error(command, |command| {
+            let (n, t) = (self.n, m.t);
+            util::check_command(command, n)?;
+            util::check_measurement(m, n)?;
+            let target = *self.kin.target(t, reference)?;
+            let (q, qd) = (m.q.as_slice(), m.qd.as_slice());
+            let err = util::model_error(t);
+            let dim = self.cfg.space.dim();
 
-        // M(q), factored in place.
-        let mass = dynamics::crba(&self.kin.model, &mut self.kin.data, q).map_err(&err)?;
-        self.mass_chol.copy_from(mass);
-        if !util::cholesky_in_place(&mut self.mass_chol, n) {
-            return Err(ControlError::DegenerateLaw {
-                t,
-                joint: 0,
-                what: "mass matrix not positive definite",
-            });
-        }
-        // J̇ q̇, then J and ΔX (update runs the Jacobian last so data.jacobian is current).
-        let jdqd = *dynamics::jacobian_dot_times_qd(&self.kin.model, &mut self.kin.data, q, qd, self.kin.tip)
-            .map_err(&err)?;
-        self.kin.update(m, &target)?;
-        let v = self.kin.task_velocity(qd);
-
-        // M⁻¹ Jᵀ column by column, then Λ⁻¹ = J M⁻¹ Jᵀ + λ² I.
-        for r in 0..dim {
-            for c in 0..n {
-                self.column[c] = self.kin.data.jacobian[(r, c)];
+            // M(q), factored in place.
+            let mass = dynamics::crba(&self.kin.model, &mut self.kin.data, q).map_err(&err)?;
+            self.mass_chol.copy_from(mass);
+            if !util::cholesky_in_place(&mut self.mass_chol, n) {
+                return Err(ControlError::DegenerateLaw {
+                    t,
+                    joint: 0,
+                    what: "mass matrix not positive definite",
+                });
             }
-            util::cholesky_solve(&self.mass_chol, n, self.column.as_mut_slice());
-            self.minv_jt.set_column(r, &self.column);
-        }
-        for a in 0..dim {
-            for b in 0..=a {
-                let mut s = 0.0;
-                for c in 0..n {
-                    s += self.kin.data.jacobian[(a, c)] * self.minv_jt[(c, b)];
-                }
-                if a == b {
-                    s += self.cfg.damping;
-                }
-                self.lambda_inv[(a, b)] = s;
-            }
-        }
-        if !util::cholesky_in_place(&mut self.lambda_inv, dim) {
-            return Err(ControlError::DegenerateLaw {
-                t,
-                joint: 0,
-                what: "J M⁻¹ Jᵀ + λ² I not positive definite (singular Jacobian with zero damping)",
-            });
-        }
-        // a* = ẍ_d + Kv (ẋ_d − J q̇) + Kp (X_d − X) − J̇ q̇ ; F = Λ a*.
-        let mut xdot = Vector6::zeros();
-        xdot.fixed_rows_mut::<3>(0).copy_from(&target.velocity);
-        xdot.fixed_rows_mut::<3>(3).copy_from(&target.angular_velocity);
-        let mut xddot = Vector6::zeros();
-        xddot.fixed_rows_mut::<3>(0).copy_from(&target.acceleration);
-        xddot
-            .fixed_rows_mut::<3>(3)
-            .copy_from(&target.angular_acceleration);
-        let mut f = [0.0; 6];
-        for r in 0..dim {
-            f[r] = xddot[r] + self.cfg.kv * (xdot[r] - v[r]) - self.cfg.kp * self.kin.error[r] - jdqd[r];
-        }
-        util::cholesky_solve(&self.lambda_inv, dim, &mut f[..dim]);
-        let mut force = Vector6::zeros();
-        force.as_mut_slice()[..dim].copy_from_slice(&f[..dim]);
+            // J̇ q̇, then J and ΔX (update runs the Jacobian last so data.jacobian is current).
+            let jdqd =
+                *dynamics::jacobian_dot_times_qd(&self.kin.model, &mut self.kin.data, q, qd, self.kin.tip)
+                    .map_err(&err)?;
+            self.kin.update(m, &target)?;
+            let v = self.kin.task_velocity(qd);
 
-        // C q̇ + g in one RNEA pass with zero acceleration.
-        let h = dynamics::rnea(&self.kin.model, &mut self.kin.data, q, qd, &self.zeros).map_err(&err)?;
-        command.copy_from_slice(h.as_slice());
-        self.kin.add_jt_times(&force, 1.0, command);
-
-        // Null space: τ₀ − Jᵀ Λ (M⁻¹Jᵀ)ᵀ τ₀ with τ₀ = −K_null q̇.
-        if self.cfg.null_damping > 0.0 && n > dim {
-            let mut s = [0.0; 6];
+            // M⁻¹ Jᵀ column by column, then Λ⁻¹ = J M⁻¹ Jᵀ + λ² I.
             for r in 0..dim {
-                let mut acc = 0.0;
                 for c in 0..n {
-                    acc += self.minv_jt[(c, r)] * (-self.cfg.null_damping * qd[c]);
+                    self.column[c] = self.kin.data.jacobian[(r, c)];
                 }
-                s[r] = acc;
+                util::cholesky_solve(&self.mass_chol, n, self.column.as_mut_slice());
+                self.minv_jt.set_column(r, &self.column);
             }
-            util::cholesky_solve(&self.lambda_inv, dim, &mut s[..dim]);
-            let mut sv = Vector6::zeros();
-            sv.as_mut_slice()[..dim].copy_from_slice(&s[..dim]);
-            for c in 0..n {
-                command[c] -= self.cfg.null_damping * qd[c];
+            for a in 0..dim {
+                for b in 0..=a {
+                    let mut s = 0.0;
+                    for c in 0..n {
+                        s += self.kin.data.jacobian[(a, c)] * self.minv_jt[(c, b)];
+                    }
+                    if a == b {
+                        s += self.cfg.damping;
+                    }
+                    self.lambda_inv[(a, b)] = s;
+                }
             }
-            self.kin.add_jt_times(&sv, -1.0, command);
-        }
-        util::check_finite_command(t, command)
+            if !util::cholesky_in_place(&mut self.lambda_inv, dim) {
+                return Err(ControlError::DegenerateLaw {
+                    t,
+                    joint: 0,
+                    what: "J M⁻¹ Jᵀ + λ² I not positive definite (singular Jacobian with zero damping)",
+                });
+            }
+            // a* = ẍ_d + Kv (ẋ_d − J q̇) + Kp (X_d − X) − J̇ q̇ ; F = Λ a*.
+            let mut xdot = Vector6::zeros();
+            xdot.fixed_rows_mut::<3>(0).copy_from(&target.velocity);
+            xdot.fixed_rows_mut::<3>(3).copy_from(&target.angular_velocity);
+            let mut xddot = Vector6::zeros();
+            xddot.fixed_rows_mut::<3>(0).copy_from(&target.acceleration);
+            xddot
+                .fixed_rows_mut::<3>(3)
+                .copy_from(&target.angular_acceleration);
+            let mut f = [0.0; 6];
+            for r in 0..dim {
+                f[r] = xddot[r] + self.cfg.kv * (xdot[r] - v[r]) - self.cfg.kp * self.kin.error[r] - jdqd[r];
+            }
+            util::cholesky_solve(&self.lambda_inv, dim, &mut f[..dim]);
+            let mut force = Vector6::zeros();
+            force.as_mut_slice()[..dim].copy_from_slice(&f[..dim]);
+
+            // C q̇ + g in one RNEA pass with zero acceleration.
+            let h = dynamics::rnea(&self.kin.model, &mut self.kin.data, q, qd, &self.zeros).map_err(&err)?;
+            command.copy_from_slice(h.as_slice());
+            self.kin.add_jt_times(&force, 1.0, command);
+
+            // Null space: τ₀ − Jᵀ Λ (M⁻¹Jᵀ)ᵀ τ₀ with τ₀ = −K_null q̇.
+            if self.cfg.null_damping > 0.0 && n > dim {
+                let mut s = [0.0; 6];
+                for r in 0..dim {
+                    let mut acc = 0.0;
+                    for c in 0..n {
+                        acc += self.minv_jt[(c, r)] * (-self.cfg.null_damping * qd[c]);
+                    }
+                    s[r] = acc;
+                }
+                util::cholesky_solve(&self.lambda_inv, dim, &mut s[..dim]);
+                let mut sv = Vector6::zeros();
+                sv.as_mut_slice()[..dim].copy_from_slice(&s[..dim]);
+                for c in 0..n {
+                    command[c] -= self.cfg.null_damping * qd[c];
+                }
+                self.kin.add_jt_times(&sv, -1.0, command);
+            }
+            util::check_finite_command(t, command)
+        })
     }
 }

@@ -86,16 +86,14 @@ pub enum ControlError {
         /// Joint index.
         joint: usize,
     },
-    /// Any other failure, with a message.
-    Other(String),
     /// The controller's model rejected a state (wrong length, non-finite
-    /// entry, unknown frame); the dynamics error is rendered into `message`
-    /// so no dependency type leaks through this one.
+    /// entry, unknown frame); the dynamics error is kept as the
+    /// [`source`](std::error::Error::source).
     Model {
         /// Sample time (NaN at construction).
         t: f64,
         /// What the dynamics kernel reported.
-        message: String,
+        source: armctl_dynamics::DynamicsError,
     },
     /// A Cartesian controller was given a model without any frame to use as
     /// its tip, or a tip frame id out of range.
@@ -126,14 +124,15 @@ pub enum ControlError {
         /// Joint index.
         joint: usize,
     },
-    /// The online estimator rejected an update (rendered message).
+    /// The online estimator rejected an update; its error is kept as the
+    /// [`source`](std::error::Error::source).
     Estimation {
         /// Sample time.
         t: f64,
         /// Joint (SISO) or group (MIMO) index.
         index: usize,
         /// What the estimator reported.
-        message: String,
+        source: armctl_estimation::EstimationError,
     },
 }
 
@@ -150,8 +149,9 @@ impl fmt::Display for ControlError {
             ControlError::NonFiniteCommand { t, joint } => {
                 write!(f, "non-finite command for joint {joint} at t = {t} s")
             }
-            ControlError::Other(msg) => f.write_str(msg),
-            ControlError::Model { t, message } => write!(f, "model error at t = {t} s: {message}"),
+            ControlError::Model { t, .. } => {
+                write!(f, "the controller's model rejected the state at t = {t} s")
+            }
             ControlError::MissingTipFrame { frame: Some(id) } => {
                 write!(f, "tip frame {id} does not exist in the controller's model")
             }
@@ -170,14 +170,20 @@ impl fmt::Display for ControlError {
             ControlError::NonFiniteMeasurement { t, joint } => {
                 write!(f, "non-finite measurement for joint {joint} at t = {t} s")
             }
-            ControlError::Estimation { t, index, message } => {
-                write!(f, "estimator {index} failed at t = {t} s: {message}")
-            }
+            ControlError::Estimation { t, index, .. } => write!(f, "estimator {index} failed at t = {t} s"),
         }
     }
 }
 
-impl std::error::Error for ControlError {}
+impl std::error::Error for ControlError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            ControlError::Model { source, .. } => Some(source),
+            ControlError::Estimation { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}
 
 /// A digital controller sampled every [`Controller::period`] seconds.
 ///
@@ -199,6 +205,10 @@ pub trait Controller {
     /// Back to the initial internal state (estimates, memories).
     fn reset(&mut self);
     /// Computes the command for this sample into `command` (length `dof()`).
+    ///
+    /// On `Err` the built-in controllers leave `command` all zeros (no
+    /// torque, no voltage), never a partial or non-finite command; an
+    /// implementation of its own should do the same.
     fn step(
         &mut self,
         measurement: &Measurement,

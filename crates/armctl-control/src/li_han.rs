@@ -273,46 +273,48 @@ impl Controller for LiHanController {
         reference: &Reference,
         command: &mut [f64],
     ) -> Result<(), ControlError> {
-        let t = measurement.t;
-        util::check_command(command, self.n)?;
-        util::check_measurement(measurement, self.n)?;
-        let target = *self.kin.target(t, reference)?;
-        self.kin.update(measurement, &target)?;
+        util::zeroed_on_error(command, |command| {
+            let t = measurement.t;
+            util::check_command(command, self.n)?;
+            util::check_measurement(measurement, self.n)?;
+            let target = *self.kin.target(t, reference)?;
+            self.kin.update(measurement, &target)?;
 
-        // Li–Han (14) spring force β(‖ΔX‖) ΔX, per block (position, orientation).
-        let mut force = Vector6::zeros();
-        let dp = self.kin.error.fixed_rows::<3>(0).into_owned();
-        force
-            .fixed_rows_mut::<3>(0)
-            .copy_from(&(dp * self.position_gain.beta(dp.norm())));
-        if self.kin.space == TaskSpace::Pose {
-            let phi = self.kin.error.fixed_rows::<3>(3).into_owned();
+            // Li–Han (14) spring force β(‖ΔX‖) ΔX, per block (position, orientation).
+            let mut force = Vector6::zeros();
+            let dp = self.kin.error.fixed_rows::<3>(0).into_owned();
             force
-                .fixed_rows_mut::<3>(3)
-                .copy_from(&(phi * self.orientation_gain.beta(phi.norm())));
-        }
-        if self.task_damping > 0.0 {
-            let v = self.kin.task_velocity(measurement.qd.as_slice());
-            let mut desired = Vector6::zeros();
-            desired.fixed_rows_mut::<3>(0).copy_from(&target.velocity);
-            desired.fixed_rows_mut::<3>(3).copy_from(&target.angular_velocity);
-            force += (v - desired) * self.task_damping;
-        }
-        command.iter_mut().for_each(|c| *c = 0.0);
-        self.kin.add_jt_times(&force, -1.0, command);
-        for (j, c) in command.iter_mut().enumerate() {
-            *c -= self.joint_damping[j] * measurement.qd[j];
-        }
-        let q = measurement.q.as_slice();
-        if self.use_kinematic_gravity {
-            let g =
-                dynamics::gravity(&self.kin.model, &mut self.kin.data, q).map_err(util::model_error(t))?;
-            command.iter_mut().zip(g.iter()).for_each(|(c, g)| *c += g);
-        } else if let Some((gm, gd)) = self.gravity_model.as_mut() {
-            let g = dynamics::gravity(gm, gd, q).map_err(util::model_error(t))?;
-            command.iter_mut().zip(g.iter()).for_each(|(c, g)| *c += g);
-        }
-        util::check_finite_command(t, command)
+                .fixed_rows_mut::<3>(0)
+                .copy_from(&(dp * self.position_gain.beta(dp.norm())));
+            if self.kin.space == TaskSpace::Pose {
+                let phi = self.kin.error.fixed_rows::<3>(3).into_owned();
+                force
+                    .fixed_rows_mut::<3>(3)
+                    .copy_from(&(phi * self.orientation_gain.beta(phi.norm())));
+            }
+            if self.task_damping > 0.0 {
+                let v = self.kin.task_velocity(measurement.qd.as_slice());
+                let mut desired = Vector6::zeros();
+                desired.fixed_rows_mut::<3>(0).copy_from(&target.velocity);
+                desired.fixed_rows_mut::<3>(3).copy_from(&target.angular_velocity);
+                force += (v - desired) * self.task_damping;
+            }
+            command.iter_mut().for_each(|c| *c = 0.0);
+            self.kin.add_jt_times(&force, -1.0, command);
+            for (j, c) in command.iter_mut().enumerate() {
+                *c -= self.joint_damping[j] * measurement.qd[j];
+            }
+            let q = measurement.q.as_slice();
+            if self.use_kinematic_gravity {
+                let g = dynamics::gravity(&self.kin.model, &mut self.kin.data, q)
+                    .map_err(util::model_error(t))?;
+                command.iter_mut().zip(g.iter()).for_each(|(c, g)| *c += g);
+            } else if let Some((gm, gd)) = self.gravity_model.as_mut() {
+                let g = dynamics::gravity(gm, gd, q).map_err(util::model_error(t))?;
+                command.iter_mut().zip(g.iter()).for_each(|(c, g)| *c += g);
+            }
+            util::check_finite_command(t, command)
+        })
     }
     fn parameter_names(&self) -> Vec<String> {
         (0..self.kin.space.dim()).map(|i| format!("dX[{i}]")).collect()

@@ -109,6 +109,21 @@ pub(crate) fn check_command(command: &[f64], n: usize) -> Result<(), ControlErro
     Ok(())
 }
 
+/// Runs a controller's step and, if it fails, zeroes `command`: whatever
+/// the law had written (a NaN from a NaN target, half a command before a
+/// model error) never reaches a caller that applies the buffer anyway.
+#[inline]
+pub(crate) fn zeroed_on_error(
+    command: &mut [f64],
+    step: impl FnOnce(&mut [f64]) -> Result<(), ControlError>,
+) -> Result<(), ControlError> {
+    let result = step(command);
+    if result.is_err() {
+        command.fill(0.0);
+    }
+    result
+}
+
 /// Every entry finite, else a typed error naming the first bad joint.
 pub(crate) fn check_finite_command(t: f64, command: &[f64]) -> Result<(), ControlError> {
     match command.iter().position(|v| !v.is_finite()) {
@@ -117,12 +132,9 @@ pub(crate) fn check_finite_command(t: f64, command: &[f64]) -> Result<(), Contro
     }
 }
 
-/// Renders a dynamics error (no dependency type leaks through ours).
+/// Wraps a dynamics error, kept as the source, with the sample time.
 pub(crate) fn model_error(t: f64) -> impl Fn(DynamicsError) -> ControlError {
-    move |e| ControlError::Model {
-        t,
-        message: e.to_string(),
-    }
+    move |source| ControlError::Model { t, source }
 }
 
 /// In-place lower Cholesky factor of the leading `n×n` block of `a`

@@ -1,6 +1,7 @@
 //! Every controller's `step` (and `applied`) allocates nothing: a counting
 //! global allocator around a warm-started loop of steps on the PUMA 560.
-//! One #[test] only: a parallel test thread would pollute the counter.
+//! Only allocations of the measuring thread count (a thread-local flag), so
+//! the test harness's own threads cannot pollute the counter under load.
 #![allow(unsafe_code)] // a GlobalAlloc impl is unsafe by definition
 
 use armctl_control::*;
@@ -8,21 +9,33 @@ use armctl_dynamics::robots;
 use armctl_trajectory::{CartesianSample, JointSample};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Set while this thread measures (a const initialiser: no allocation).
+    static MEASURING: Cell<bool> = const { Cell::new(false) };
+}
+
+fn count() {
+    if MEASURING.try_with(Cell::get).unwrap_or(false) {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -67,10 +80,12 @@ fn allocations_per_run(c: &mut dyn Controller) -> usize {
         c.applied(&applied);
     }
     let before = ALLOCATIONS.load(Ordering::SeqCst);
+    MEASURING.with(|m| m.set(true));
     for k in 50..250 {
         c.step(&ms[k], &rs[k], &mut command).expect("step");
         c.applied(&applied);
     }
+    MEASURING.with(|m| m.set(false));
     ALLOCATIONS.load(Ordering::SeqCst) - before
 }
 

@@ -488,6 +488,57 @@ fn steps_report_bad_input_instead_of_nan() {
     ));
 }
 
+/// Issue 10: a NaN target used to be reported as `NonFiniteCommand` while
+/// the NaN stayed in the output buffer. On any error the command is zero.
+#[test]
+fn a_failed_step_leaves_a_zero_command() {
+    let mut c = LiHanController::new(
+        robots::puma560(),
+        LiHanConfig::position(0.001, LiHanGain::Constant(300.0), vec![1.0; 6]),
+    )
+    .unwrap();
+    let nan_target = CartesianSample::at_rest(Vector3::new(f64::NAN, 0.0, 0.2));
+    let mut tau = [7.0; 6];
+    let e = c
+        .step(&meas(&Q6, &[0.0; 6]), &cart(nan_target), &mut tau)
+        .unwrap_err();
+    assert!(matches!(e, ControlError::NonFiniteCommand { .. }), "{e}");
+    assert_eq!(tau, [0.0; 6]);
+    // A controller whose model rejects the state: the dynamics error is
+    // the source, and the command is zero too.
+    let mut ct = ComputedTorque::new(robots::puma560(), 0.001, &[400.0; 6], &[40.0; 6]).unwrap();
+    let r = Reference {
+        joint: Some(JointSample::zeros(6)),
+        cartesian: None,
+    };
+    let mut tau = [7.0; 6];
+    let mut q = Q6;
+    q[2] = f64::INFINITY;
+    let e = ct.step(&meas(&q, &[0.0; 6]), &r, &mut tau).unwrap_err();
+    assert_eq!(tau, [0.0; 6], "{e}");
+}
+
+/// Typed errors keep the lower crate's error as `source()`.
+#[test]
+fn model_errors_keep_their_source() {
+    use std::error::Error;
+    // a 2-entry q for a 3-joint arm: the dynamics kernel's length error
+    let e = tuning::joint_pd(&robots::li_han_3dof(), &[0.0; 2], &[]).unwrap_err();
+    assert!(matches!(e, ControlError::Model { .. }), "{e}");
+    let src = e.source().expect("a source");
+    assert!(
+        matches!(
+            src.downcast_ref::<dynamics::DynamicsError>(),
+            Some(dynamics::DynamicsError::DimensionMismatch {
+                expected: 3,
+                got: 2,
+                ..
+            })
+        ),
+        "{src}"
+    );
+}
+
 /// Block STC with singleton groups and R = diag(b̂⁰ⱼ²) is the SISO STC with
 /// ε = b̂⁰²: the two implementations (fixed-size RLS vs the structured
 /// estimator) agree sample by sample.
@@ -529,6 +580,80 @@ fn block_stc_with_singleton_groups_equals_the_siso_stc() {
             q[j] += t * qd[j];
         }
     }
+}
+
+/// The STCs are generic over the estimator: with the UD form (Bierman)
+/// in place of the covariance form, the SISO controller gives the same
+/// commands on the same closed loop (the two forms are one update, agreeing
+/// to 1e-10 in `armctl-estimation`'s tests), and the UD-form SISO STC
+/// equals the UD-form block STC with singleton groups. All three regress on
+/// the input the plant got, so they see the same data.
+#[test]
+fn the_ud_form_plugs_into_both_stcs() {
+    use armctl_estimation::{DynUdRls, FixedUdRls};
+    let t = 0.016;
+    let mut cov = SisoStc::new(3, SisoStcConfig::guarded(t, 3)).unwrap();
+    let mut ud = SisoStc::<FixedUdRls<4>>::new_in_form(3, SisoStcConfig::guarded(t, 3)).unwrap();
+    let block_cfg = BlockStcConfig {
+        groups: vec![vec![0], vec![1], vec![2]],
+        b0_sign: vec![1.0; 3],
+        weight: BlockWeight::PerJointSquared,
+        ..BlockStcConfig::guarded(t)
+    };
+    let mut block_ud = BlockStc::<DynUdRls>::new_in_form(block_cfg).unwrap();
+    let (mut uc, mut uu, mut ub) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+    let (mut q, mut qd) = ([0.0f64; 3], [0.0f64; 3]);
+    let mut moved = 0.0f64;
+    for k in 0..400 {
+        let mut js = JointSample::zeros(3);
+        for j in 0..3 {
+            js.q[j] = 0.5 * ((k as f64) * 0.02 + j as f64).sin();
+            js.qd[j] = 0.5 * 0.02 / t * ((k as f64) * 0.02 + j as f64).cos();
+        }
+        let r = Reference {
+            joint: Some(js),
+            cartesian: None,
+        };
+        let m = meas(&q, &qd);
+        cov.step(&m, &r, &mut uc).unwrap();
+        ud.step(&m, &r, &mut uu).unwrap();
+        block_ud.step(&m, &r, &mut ub).unwrap();
+        // all three regress on the input the plant really got (the UD one's)
+        cov.applied(&uu);
+        ud.applied(&uu);
+        block_ud.applied(&uu);
+        for j in 0..3 {
+            // measured: 2e-13 (covariance vs UD), 0 (UD SISO vs UD block)
+            assert!(
+                (uc[j] - uu[j]).abs() < 1e-10 * (1.0 + uc[j].abs()),
+                "k = {k}, joint {j}: covariance {} vs UD {}",
+                uc[j],
+                uu[j]
+            );
+            assert!(
+                (uu[j] - ub[j]).abs() < 1e-12 * (1.0 + uu[j].abs()),
+                "k = {k}, joint {j}"
+            );
+            assert!(
+                (uu[j] - ub[j]).abs() < 1e-7 * (1.0 + uu[j].abs()),
+                "k = {k}, joint {j}"
+            );
+            moved = moved.max(uu[j].abs());
+            qd[j] = 0.7 * qd[j] + 0.05 * uu[j] + 0.01 * (j as f64);
+            q[j] += t * qd[j];
+        }
+    }
+    assert!(moved > 1.0, "the loop was exercised ({moved} V)");
+    // a user's own estimators: wrong size is a typed error
+    let three = vec![FixedUdRls::<3>::from_array(0.95, [1.0, 0.05, 0.0], 1e4, Default::default()).unwrap()];
+    assert!(matches!(
+        SisoStc::with_estimators(SisoStcConfig::guarded(t, 1), three),
+        Err(ControlError::DimensionMismatch {
+            expected: 4,
+            got: 3,
+            ..
+        })
+    ));
 }
 
 /// The structured estimator keeps the structural zeros of (25) exactly zero

@@ -50,12 +50,8 @@ impl Controller for UserPd {
         let r = r.joint.as_ref().ok_or(ControlError::MissingReference {
             needed: ReferenceKind::Joint,
         })?;
-        let g = armctl_dynamics::gravity(&self.model, &mut self.data, m.q.as_slice()).map_err(|e| {
-            ControlError::Model {
-                t: m.t,
-                message: e.to_string(),
-            }
-        })?;
+        let g = armctl_dynamics::gravity(&self.model, &mut self.data, m.q.as_slice())
+            .map_err(|source| ControlError::Model { t: m.t, source })?;
         for j in 0..self.dof {
             command[j] = self.k * (r.q[j] - m.q[j]) + self.d * (r.qd[j] - m.qd[j]) + g[j];
         }
