@@ -274,7 +274,7 @@ fn run_stanford(controller: &mut dyn Controller, samples: usize, seed: u64, gent
     let mut sq = vec![0.0; n];
     for k in 0..samples {
         let t = k as f64 * period;
-        plant.measure(&mut m);
+        plant.measure(&mut m).unwrap();
         m.t = t;
         refs.fill(t, r.joint.as_mut().unwrap());
         if let Err(e) = controller.step(&m, &r, &mut cmd) {
@@ -360,7 +360,7 @@ fn run_stanford_lenient(controller: &mut dyn Controller, samples: usize, seed: u
     let mut sq = vec![0.0; n];
     for k in 0..samples {
         let t = k as f64 * period;
-        plant.measure(&mut m);
+        plant.measure(&mut m).unwrap();
         m.t = t;
         refs.fill(t, r.joint.as_mut().unwrap());
         if controller.step(&m, &r, &mut cmd).is_err() {
@@ -538,7 +538,7 @@ fn motor_inverse_model_matches_the_plants_forward_model() {
             .map(|j| motors[j].voltage_for_torque(tau[j], qd[j], 0.0, InverseMotorTerms::default()))
             .collect();
         let mut delivered = vec![0.0; n];
-        plant.joint_torques(&volts, &mut delivered);
+        plant.joint_torques(&volts, &mut delivered).unwrap();
         for j in 0..n {
             assert!(
                 (delivered[j] - tau[j]).abs() < 1e-9 * (1.0 + tau[j].abs()),

@@ -242,7 +242,7 @@ fn summarise(built: &Built, log: &Log, error: Option<&SimError>) -> Summary {
     let status = match error {
         None => RunStatus::Ok,
         Some(SimError::Diverged { .. }) => RunStatus::Diverged,
-        Some(SimError::Control { .. }) => RunStatus::ControllerFailed,
+        Some(SimError::Control { .. } | SimError::NonFiniteCommand { .. }) => RunStatus::ControllerFailed,
         Some(_) => RunStatus::Failed,
     };
     let final_parameters = if log.is_empty() {

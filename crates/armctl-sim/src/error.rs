@@ -1,6 +1,7 @@
 //! The crate's error type: every failure names the setting, time step or
 //! joint it is about, and never leaks a dependency's type.
 
+use crate::integrator::StepFailure;
 use std::fmt;
 
 /// What went wrong while building or running a simulation.
@@ -13,6 +14,16 @@ pub enum SimError {
         what: String,
         /// Why it is rejected.
         reason: String,
+    },
+    /// A joint's DC-motor parameters are not physical; the motor model's
+    /// error is the [`source`](std::error::Error::source).
+    Motor {
+        /// Joint index (0-based).
+        joint: usize,
+        /// Joint name.
+        joint_name: String,
+        /// What the motor model reported.
+        source: armctl_control::ControlError,
     },
     /// The controller's command kind does not match the plant's input kind.
     ActuationMismatch {
@@ -30,23 +41,48 @@ pub enum SimError {
         /// Actual length.
         got: usize,
     },
-    /// The dynamics failed at a plant step.
+    /// A plant step failed (the integrator, the dynamics under it, or a
+    /// refused input); the plant's error is the
+    /// [`source`](std::error::Error::source).
     Dynamics {
         /// Simulated time at the start of the failing step (s).
         t: f64,
         /// Plant step index.
         step: u64,
-        /// Message from the dynamics or integrator.
-        message: String,
+        /// Why the step failed.
+        source: PlantError,
     },
-    /// The controller failed at a sample.
+    /// The plant refused a call other than a step (a measurement, a tip
+    /// pose or the joint torques; e.g. a reference of the wrong length).
+    Plant {
+        /// Simulated time (s).
+        t: f64,
+        /// What the plant reported.
+        source: PlantError,
+    },
+    /// The controller failed at a sample; its error is the
+    /// [`source`](std::error::Error::source).
     Control {
         /// Sample time (s).
         t: f64,
         /// Controller sample index.
         sample: u64,
-        /// Message from the controller.
-        message: String,
+        /// What the controller reported.
+        source: armctl_control::ControlError,
+    },
+    /// The controller returned `Ok` with a non-finite command (a
+    /// controller of the user's that does not check its output).
+    NonFiniteCommand {
+        /// Sample time (s).
+        t: f64,
+        /// Controller sample index.
+        sample: u64,
+        /// Joint index (0-based).
+        joint: usize,
+        /// Joint name.
+        joint_name: String,
+        /// The command.
+        value: f64,
     },
     /// The state became non-finite or ran away.
     Diverged {
@@ -63,16 +99,66 @@ pub enum SimError {
         /// The offending value.
         value: f64,
     },
-    /// A scenario file could not be read or is invalid (message names file, line and column).
-    Scenario(String),
-    /// Writing an output failed.
-    Io(String),
+}
+
+/// Why a [`Plant`](crate::Plant) call was refused or failed. A refused call
+/// (wrong length, bad step length) changes nothing: state, time and the
+/// caller's output buffer are left as they were.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum PlantError {
+    /// A slice has the wrong length.
+    Length {
+        /// Which argument (`input`, `q`, `measurement.q`, `out`, ...).
+        what: &'static str,
+        /// The plant's number of joints.
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
+    /// The step length is not finite and positive (a negative `dt` would
+    /// run time backwards, a NaN one would poison the state).
+    InvalidStep {
+        /// The step length given (s).
+        dt: f64,
+    },
+    /// The integration step failed; the integrator's error is the
+    /// [`source`](std::error::Error::source).
+    Integration(StepFailure),
+    /// The dynamics rejected a configuration (tip pose of a non-finite q).
+    Dynamics(armctl_dynamics::DynamicsError),
+}
+
+impl fmt::Display for PlantError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PlantError::Length { what, expected, got } => {
+                write!(f, "`{what}` has length {got}, the plant has {expected} joints")
+            }
+            PlantError::InvalidStep { dt } => write!(f, "step length dt = {dt} s is not finite and > 0"),
+            PlantError::Integration(_) => f.write_str("integration step failed"),
+            PlantError::Dynamics(_) => f.write_str("dynamics failed"),
+        }
+    }
+}
+
+impl std::error::Error for PlantError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            PlantError::Integration(e) => Some(e),
+            PlantError::Dynamics(e) => Some(e),
+            _ => None,
+        }
+    }
 }
 
 impl fmt::Display for SimError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             SimError::InvalidSetting { what, reason } => write!(f, "invalid setting `{what}`: {reason}"),
+            SimError::Motor { joint, joint_name, .. } => {
+                write!(f, "invalid motor of joint {joint} `{joint_name}`")
+            }
             SimError::ActuationMismatch { controller, plant } => write!(
                 f,
                 "controller outputs {controller:?} but the plant takes {plant:?} (add an adapter: \
@@ -81,12 +167,23 @@ impl fmt::Display for SimError {
             SimError::DimensionMismatch { what, expected, got } => {
                 write!(f, "{what}: expected {expected}, got {got}")
             }
-            SimError::Dynamics { t, step, message } => {
-                write!(f, "dynamics failed at t = {t} s (plant step {step}): {message}")
+            SimError::Dynamics { t, step, .. } => {
+                write!(f, "plant step failed at t = {t} s (plant step {step})")
             }
-            SimError::Control { t, sample, message } => {
-                write!(f, "controller failed at t = {t} s (sample {sample}): {message}")
+            SimError::Plant { t, .. } => write!(f, "plant refused a call at t = {t} s"),
+            SimError::Control { t, sample, .. } => {
+                write!(f, "controller failed at t = {t} s (sample {sample})")
             }
+            SimError::NonFiniteCommand {
+                t,
+                sample,
+                joint,
+                joint_name,
+                value,
+            } => write!(
+                f,
+                "controller returned a non-finite command {value} for joint {joint} `{joint_name}` at t = {t} s (sample {sample})"
+            ),
             SimError::Diverged {
                 t,
                 step,
@@ -98,13 +195,19 @@ impl fmt::Display for SimError {
                 f,
                 "simulation diverged at t = {t} s (plant step {step}): joint {joint} `{joint_name}`: {what} ({value})"
             ),
-            SimError::Scenario(m) => f.write_str(m),
-            SimError::Io(m) => write!(f, "i/o: {m}"),
         }
     }
 }
 
-impl std::error::Error for SimError {}
+impl std::error::Error for SimError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            SimError::Dynamics { source, .. } | SimError::Plant { source, .. } => Some(source),
+            SimError::Control { source, .. } | SimError::Motor { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}
 
 pub(crate) fn invalid(what: impl Into<String>, reason: impl Into<String>) -> SimError {
     SimError::InvalidSetting {

@@ -16,11 +16,18 @@ pub trait SecondOrderSystem {
     fn acceleration(&mut self, q: &[f64], v: &[f64], a: &mut [f64]) -> Result<(), StepFailure>;
 }
 
-/// Why an integration step could not be completed (wrapped by the plant into a `SimError`).
+/// Why an integration step could not be completed (wrapped by the plant
+/// into a [`PlantError`](crate::error::PlantError)).
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum StepFailure {
-    /// The right-hand side failed (message from the dynamics).
-    Dynamics(String),
+    /// The right-hand side failed: the dynamics error is the
+    /// [`source`](std::error::Error::source).
+    Dynamics(armctl_dynamics::DynamicsError),
+    /// `M(q) + diag(armature)` is not positive definite at a stage.
+    MassMatrixNotPositiveDefinite,
+    /// An adaptive step produced a non-finite state estimate.
+    NonFiniteState,
     /// The adaptive step size fell below its minimum.
     StepSizeUnderflow {
         /// Step size reached (s).
@@ -31,10 +38,23 @@ pub enum StepFailure {
 impl fmt::Display for StepFailure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            StepFailure::Dynamics(m) => write!(f, "dynamics failed: {m}"),
+            StepFailure::Dynamics(_) => f.write_str("dynamics failed"),
+            StepFailure::MassMatrixNotPositiveDefinite => {
+                f.write_str("mass matrix (with armature) not positive definite")
+            }
+            StepFailure::NonFiniteState => f.write_str("non-finite state during adaptive step"),
             StepFailure::StepSizeUnderflow { h } => {
                 write!(f, "adaptive step size underflow (h = {h:e} s)")
             }
+        }
+    }
+}
+
+impl std::error::Error for StepFailure {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            StepFailure::Dynamics(e) => Some(e),
+            _ => None,
         }
     }
 }
@@ -335,9 +355,7 @@ fn dopri<S: SecondOrderSystem + ?Sized>(
         }
         let err = (err2 / (2 * n) as f64).sqrt();
         if !err.is_finite() {
-            return Err(StepFailure::Dynamics(
-                "non-finite state during adaptive step".into(),
-            ));
+            return Err(StepFailure::NonFiniteState);
         }
         if err <= 1.0 {
             t += h;

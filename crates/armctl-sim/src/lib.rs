@@ -23,7 +23,7 @@ pub mod reference;
 pub mod runner;
 
 pub use drive::JointDrive;
-pub use error::SimError;
+pub use error::{PlantError, SimError};
 pub use integrator::Integrator;
 pub use log::Log;
 pub use metrics::Metrics;

@@ -3,7 +3,7 @@
 //! method, measured through noisy, optionally quantised sensors.
 
 use crate::drive::{JointDrive, DEFAULT_COULOMB_SMOOTHING};
-use crate::error::{invalid, SimError};
+use crate::error::{invalid, PlantError, SimError};
 use crate::integrator::{integrate, Integrator, IntegratorWorkspace, SecondOrderSystem, StepFailure};
 use armctl_control::{Actuation, Measurement};
 use armctl_dynamics::{self as dyn_, Data, JointType, Model};
@@ -30,18 +30,23 @@ pub trait Plant {
     fn qd(&self) -> &[f64];
     /// Sets the state and time (resets integrator memory).
     fn set_state(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<(), SimError>;
-    /// Advances by `dt` holding `input` (already saturated) constant.
-    fn step(&mut self, input: &[f64], dt: f64) -> Result<(), String>;
-    /// Measured state (sensor noise and quantisation applied) into `out`.
-    fn measure(&mut self, out: &mut Measurement);
+    /// Advances by `dt` (finite, > 0) holding `input` (already saturated,
+    /// one entry per joint) constant. A wrong length or step length is
+    /// refused before anything changes.
+    fn step(&mut self, input: &[f64], dt: f64) -> Result<(), PlantError>;
+    /// Measured state (sensor noise and quantisation applied) into `out`
+    /// (sized for [`Plant::dof`] joints; else refused, `out` untouched).
+    fn measure(&mut self, out: &mut Measurement) -> Result<(), PlantError>;
     /// Tip pose of the true state.
     fn tip_pose(&mut self) -> Isometry3<f64>;
-    /// Tip pose at any configuration (same kinematics as the plant).
-    fn tip_pose_at(&mut self, q: &[f64]) -> Isometry3<f64>;
+    /// Tip pose at any configuration (same kinematics as the plant); a `q`
+    /// of the wrong length or with a non-finite entry is refused.
+    fn tip_pose_at(&mut self, q: &[f64]) -> Result<Isometry3<f64>, PlantError>;
     /// Total mechanical energy (rigid body, reflected rotors, gravity), J.
     fn energy(&mut self) -> f64;
-    /// Joint torques the drives produce for `input` at the current state.
-    fn joint_torques(&self, input: &[f64], out: &mut [f64]);
+    /// Joint torques the drives produce for `input` at the current state
+    /// into `out` (both one entry per joint; else refused, `out` untouched).
+    fn joint_torques(&self, input: &[f64], out: &mut [f64]) -> Result<(), PlantError>;
     /// Right-hand-side evaluations so far (for overhead measurements).
     fn evaluations(&self) -> u64 {
         0
@@ -118,25 +123,23 @@ impl SecondOrderSystem for DrivenArm {
             self.tau[i] = self.drives[i].joint_torque(self.input[i], v[i], self.coulomb_eps);
         }
         if self.use_aba {
-            let qdd = dyn_::aba(&self.model, &mut self.data, q, v, &self.tau)
-                .map_err(|e| StepFailure::Dynamics(e.to_string()))?;
+            let qdd =
+                dyn_::aba(&self.model, &mut self.data, q, v, &self.tau).map_err(StepFailure::Dynamics)?;
             a.copy_from_slice(qdd.as_slice());
             return Ok(());
         }
         // (M + diag(armature)) q̈ = τ − (C q̇ + g): bias from RNEA at q̈ = 0.
-        let bias = dyn_::rnea(&self.model, &mut self.data, q, v, &self.zeros)
-            .map_err(|e| StepFailure::Dynamics(e.to_string()))?;
+        let bias =
+            dyn_::rnea(&self.model, &mut self.data, q, v, &self.zeros).map_err(StepFailure::Dynamics)?;
         for i in 0..n {
             a[i] = self.tau[i] - bias[i];
         }
-        let m =
-            dyn_::crba(&self.model, &mut self.data, q).map_err(|e| StepFailure::Dynamics(e.to_string()))?;
+        let m = dyn_::crba(&self.model, &mut self.data, q).map_err(StepFailure::Dynamics)?;
         self.chol.copy_from(m);
         for i in 0..n {
             self.chol[(i, i)] += self.drives[i].armature;
         }
-        cholesky_solve_in_place(&mut self.chol, a)
-            .map_err(|_| StepFailure::Dynamics("mass matrix not positive definite".into()))
+        cholesky_solve_in_place(&mut self.chol, a).map_err(|_| StepFailure::MassMatrixNotPositiveDefinite)
     }
 }
 
@@ -245,8 +248,11 @@ impl RigidBodyPlant {
                 ));
             }
             if let Some(m) = &d.motor {
-                m.validate(i)
-                    .map_err(|e| invalid(format!("motor of joint {i} `{}`", names[i]), e.to_string()))?;
+                m.validate(i).map_err(|source| SimError::Motor {
+                    joint: i,
+                    joint_name: names[i].clone(),
+                    source,
+                })?;
             }
             if kind == Actuation::Voltage && d.motor.is_none() {
                 return Err(invalid(
@@ -397,7 +403,11 @@ impl Plant for RigidBodyPlant {
         self.ws.invalidate();
         Ok(())
     }
-    fn step(&mut self, input: &[f64], dt: f64) -> Result<(), String> {
+    fn step(&mut self, input: &[f64], dt: f64) -> Result<(), PlantError> {
+        check_length("input", input.len(), self.q.len())?;
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(PlantError::InvalidStep { dt });
+        }
         self.arm.input.copy_from_slice(input);
         integrate(
             self.integrator,
@@ -407,11 +417,14 @@ impl Plant for RigidBodyPlant {
             &mut self.qd,
             dt,
         )
-        .map_err(|e| e.to_string())?;
+        .map_err(PlantError::Integration)?;
         self.t += dt;
         Ok(())
     }
-    fn measure(&mut self, out: &mut Measurement) {
+    fn measure(&mut self, out: &mut Measurement) -> Result<(), PlantError> {
+        let n = self.q.len();
+        check_length("measurement.q", out.q.len(), n)?;
+        check_length("measurement.qd", out.qd.len(), n)?;
         out.t = self.t;
         for i in 0..self.q.len() {
             let mut q = self.q[i] + self.rng.normal(self.sensors.position_sigma[i]);
@@ -422,16 +435,18 @@ impl Plant for RigidBodyPlant {
             out.q[i] = q;
             out.qd[i] = self.qd[i] + self.rng.normal(self.sensors.velocity_sigma[i]);
         }
+        Ok(())
     }
     fn tip_pose(&mut self) -> Isometry3<f64> {
         let m = &self.arm.model;
         let _ = dyn_::forward_kinematics(m, &mut self.fk_data, &self.q);
         dyn_::frame_pose(m, &self.fk_data, m.tip()).unwrap_or_else(|_| Isometry3::identity())
     }
-    fn tip_pose_at(&mut self, q: &[f64]) -> Isometry3<f64> {
+    fn tip_pose_at(&mut self, q: &[f64]) -> Result<Isometry3<f64>, PlantError> {
+        check_length("q", q.len(), self.q.len())?;
         let m = &self.arm.model;
-        let _ = dyn_::forward_kinematics(m, &mut self.fk_data, q);
-        dyn_::frame_pose(m, &self.fk_data, m.tip()).unwrap_or_else(|_| Isometry3::identity())
+        dyn_::forward_kinematics(m, &mut self.fk_data, q).map_err(PlantError::Dynamics)?;
+        dyn_::frame_pose(m, &self.fk_data, m.tip()).map_err(PlantError::Dynamics)
     }
     fn energy(&mut self) -> f64 {
         let m = &self.arm.model;
@@ -446,16 +461,28 @@ impl Plant for RigidBodyPlant {
             .sum();
         ke + pe + rotor
     }
-    fn joint_torques(&self, input: &[f64], out: &mut [f64]) {
-        for i in 0..self.q.len() {
+    fn joint_torques(&self, input: &[f64], out: &mut [f64]) -> Result<(), PlantError> {
+        let n = self.q.len();
+        check_length("input", input.len(), n)?;
+        check_length("out", out.len(), n)?;
+        for i in 0..n {
             out[i] = self.arm.drives[i].joint_torque(input[i], self.qd[i], self.arm.coulomb_eps);
         }
+        Ok(())
     }
     fn evaluations(&self) -> u64 {
         self.ws.evaluations
     }
     fn sync_time(&mut self, t: f64) {
         self.t = t;
+    }
+}
+
+fn check_length(what: &'static str, got: usize, expected: usize) -> Result<(), PlantError> {
+    if got == expected {
+        Ok(())
+    } else {
+        Err(PlantError::Length { what, expected, got })
     }
 }
 

@@ -13,7 +13,7 @@
 //! After every plant step the state is checked for divergence.
 //! Nothing on this path allocates (proven by `tests/alloc.rs`).
 
-use crate::error::{invalid, SimError};
+use crate::error::{invalid, PlantError, SimError};
 pub use crate::log::{Layout, Log};
 use crate::plant::Plant;
 pub use crate::reference::ReferenceSource;
@@ -305,28 +305,29 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
         let mut step_index: u64 = 0;
         for k in 0..self.samples {
             let t = t_start + k as f64 * period;
-            self.plant.measure(&mut self.meas);
+            self.plant
+                .measure(&mut self.meas)
+                .map_err(|source| SimError::Plant { t, source })?;
             self.meas.t = t;
             self.reference.fill(t - t_start, &mut self.refs);
             let result = self.controller.step(&self.meas, &self.refs, &mut self.command);
-            if let Err(e) = result {
+            if let Err(source) = result {
                 return Err(SimError::Control {
                     t,
                     sample: k as u64,
-                    message: e.to_string(),
+                    source,
                 });
             }
             for i in 0..n {
                 let lim = self.plant.input_limit(i);
                 let u = self.command[i];
                 if !u.is_finite() {
-                    return Err(SimError::Control {
+                    return Err(SimError::NonFiniteCommand {
                         t,
                         sample: k as u64,
-                        message: format!(
-                            "non-finite command {u} for joint {i} `{}`",
-                            self.plant.joint_name(i)
-                        ),
+                        joint: i,
+                        joint_name: self.plant.joint_name(i).to_string(),
+                        value: u,
                     });
                 }
                 self.applied[i] = u.clamp(-lim, lim);
@@ -336,7 +337,8 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
             if self.config.delay_samples == 0 {
                 self.held.copy_from_slice(&self.applied);
             }
-            self.record(t, &l);
+            self.record(t, &l)
+                .map_err(|source| SimError::Plant { t, source })?;
             log.push_row(&self.row);
             observer.on_sample(k, self.samples, &self.row);
             if k + 1 == self.samples {
@@ -349,11 +351,11 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
                 } else {
                     self.plan.remainder
                 };
-                if let Err(message) = self.plant.step(&self.held, h) {
+                if let Err(source) = self.plant.step(&self.held, h) {
                     return Err(SimError::Dynamics {
                         t: t_step,
                         step: step_index,
-                        message,
+                        source,
                     });
                 }
                 step_index += 1;
@@ -394,7 +396,7 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
         Ok(())
     }
 
-    fn record(&mut self, t: f64, l: &Layout) {
+    fn record(&mut self, t: f64, l: &Layout) -> Result<(), PlantError> {
         let n = l.n;
         let row = &mut self.row;
         row[Layout::T] = t;
@@ -421,11 +423,11 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
         let (pref, rref) = match (&self.refs.cartesian, &self.refs.joint) {
             (Some(c), _) => (c.position, c.orientation),
             (None, Some(j)) => {
-                let pose = self.plant.tip_pose_at(j.q.as_slice());
+                let pose = self.plant.tip_pose_at(j.q.as_slice())?;
                 (pose.translation.vector, Some(pose.rotation))
             }
             (None, None) => {
-                let pose = self.plant.tip_pose_at(&self.q0);
+                let pose = self.plant.tip_pose_at(&self.q0)?;
                 (pose.translation.vector, Some(pose.rotation))
             }
         };
@@ -436,10 +438,11 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
         row[l.tipref_rot()..l.tipref_rot() + 4].copy_from_slice(&rot);
         row[l.u()..l.u() + n].copy_from_slice(&self.command);
         row[l.ua()..l.ua() + n].copy_from_slice(&self.applied);
-        self.plant.joint_torques(&self.held, &mut self.tau);
+        self.plant.joint_torques(&self.held, &mut self.tau)?;
         let row = &mut self.row;
         row[l.tau()..l.tau() + n].copy_from_slice(&self.tau);
         row[l.energy()] = self.plant.energy();
         self.controller.parameters(&mut self.row[l.params()..]);
+        Ok(())
     }
 }

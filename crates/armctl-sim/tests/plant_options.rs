@@ -103,7 +103,7 @@ fn sensor_noise_has_the_configured_sigma() {
     let (mut sq, mut sv) = (0.0, 0.0);
     let n = 20_000;
     for _ in 0..n {
-        p.measure(&mut m);
+        p.measure(&mut m).unwrap();
         sq += m.q[2] * m.q[2];
         sv += m.qd[4] * m.qd[4];
     }

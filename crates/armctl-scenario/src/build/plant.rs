@@ -85,6 +85,7 @@ fn plant_key(e: &armctl_sim::SimError) -> &'static str {
         {
             "plant.drive"
         }
+        armctl_sim::SimError::Motor { .. } => "plant.drive",
         _ => "plant",
     }
 }
