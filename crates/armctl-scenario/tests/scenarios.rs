@@ -248,3 +248,39 @@ fn period_not_a_multiple_of_dt_is_rejected_or_stepped_short() {
         built.runner.plant.time()
     );
 }
+
+/// A Cartesian controller on a hand path with no `[initial]` starts where
+/// the project's IK puts the hand on the path's start point, inside the
+/// joint limits; a start point out of reach is an IK error at `initial.q`
+/// carrying the solver's error (closest configuration, residual).
+#[test]
+fn a_hand_path_starts_at_its_ik_solution_or_names_initial_q() {
+    let text = std::fs::read_to_string(examples_dir().join("li_han_3dof_curve.toml")).unwrap()
+        + "\n[sim]\nduration_s = 0.01\n";
+    let out = scenario::run(&load_str(&text, "curve.toml", Path::new(".")).unwrap()).unwrap();
+    assert!(out.is_ok(), "{:?}", out.summary.error);
+    let (l, row) = (&out.log.layout, out.log.row(0));
+    let gap: f64 = (0..3)
+        .map(|c| (row[l.tip() + c] - row[l.tipref() + c]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(gap < 1e-9, "start hand error {gap} m");
+    let model = armctl_dynamics::robots::li_han_3dof();
+    for (j, joint) in model.joints().iter().enumerate() {
+        let q = row[l.q() + j];
+        assert!(q >= joint.limits.lower && q <= joint.limits.upper, "q[{j}] = {q}");
+    }
+
+    let far = text.replace(
+        "kind = \"li_han_smooth_curve\"\nspeed_m_s = 0.2",
+        "kind = \"line\"\nfrom_m = [5.0, 0.0, 0.0]\nto_m = [5.0, 0.1, 0.0]\nduration_s = 1.0",
+    );
+    assert_ne!(far, text);
+    let e = build(&load_str(&far, "far.toml", Path::new(".")).unwrap()).unwrap_err();
+    assert!(error_chain(&e).contains("initial.q"), "{}", error_chain(&e));
+    let ik = std::error::Error::source(&e).expect("a source");
+    let ik = ik
+        .downcast_ref::<armctl_trajectory::IkError>()
+        .expect("the IK's error");
+    assert!(ik.position_residual > 4.0, "{ik:?}");
+}

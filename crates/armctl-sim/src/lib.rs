@@ -14,7 +14,6 @@
 
 pub mod drive;
 pub mod error;
-pub mod ik;
 pub mod integrator;
 pub mod log;
 pub mod metrics;

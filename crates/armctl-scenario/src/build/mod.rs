@@ -155,6 +155,10 @@ impl Builder {
             .set_state(0.0, &refs.q0, &refs.qd0)
             .map_err(at("initial"))?;
         let config = run_config(sc, sc.plant.dt_s, refs.duration)?;
+        let warnings = refs
+            .conversion
+            .as_ref()
+            .map_or_else(Vec::new, |r| reference::conversion_warnings(r, config.duration));
         check_metrics(&sc.metrics)?;
         let runner = Runner::new(plant.plant, controller, refs.reference, config).map_err(runner_error)?;
         Ok(Built {
@@ -165,7 +169,7 @@ impl Builder {
             repeats: refs.repeats,
             metrics: sc.metrics.clone(),
             reference_duration: refs.duration,
-            warnings: refs.warnings,
+            warnings,
         })
     }
 }

@@ -1,8 +1,9 @@
 //! `[reference]` and `[initial]`: the named path (a hand path, or a joint
 //! path), time scaling, repeats, out-and-back and holds with their labelled
 //! windows; the IK conversion of a hand path for a controller that reads
-//! joints (its joint-limit excursions and misses become warnings); and the
-//! start state.
+//! joints (its joint-limit excursions and misses become warnings, clipped to
+//! the run); and the start state (on a hand path, the project's
+//! [`IkSolver`](armctl_trajectory::IkSolver) at the path's start point).
 
 use super::joint_list;
 use super::Part;
@@ -12,8 +13,8 @@ use armctl_control::{Controller, ReferenceKind};
 use armctl_dynamics::Model;
 use armctl_sim::{ReferenceSource, TrajectoryReference};
 use armctl_trajectory::{
-    self as traj, cartesian_to_joint, CartesianTrajectory, ConversionOptions, ConversionReport,
-    JointTrajectory, OrientationMode, SharedPath,
+    self as traj, cartesian_to_joint, CartesianTrajectory, ConversionOptions, ConversionReport, IkOptions,
+    IkSolver, IkTarget, JointTrajectory, OrientationMode, SharedPath,
 };
 use nalgebra::{DVector, Vector3};
 use std::sync::Arc;
@@ -26,7 +27,8 @@ pub(crate) struct ReferenceParts {
     pub parts: Vec<Part>,
     pub repeats: Vec<Part>,
     pub duration: f64,
-    pub warnings: Vec<String>,
+    /// The IK conversion's report, when a hand path was converted.
+    pub conversion: Option<ConversionReport>,
     pub q0: Vec<f64>,
     pub qd0: Vec<f64>,
 }
@@ -103,7 +105,7 @@ pub(crate) fn build(
         Some(v) => joint_list("reference.ik_seed", v, n)?,
         None => traj::mid_range(nominal),
     };
-    let mut warnings = Vec::new();
+    let mut conversion = None;
     if let (true, None, Some(hand)) = (needs_joint, &refs.joint, &refs.cartesian) {
         let mut options = ConversionOptions::new(period);
         if n < 6 {
@@ -111,7 +113,7 @@ pub(crate) fn build(
         }
         let path = cartesian_to_joint(nominal, nominal.tip(), hand.as_ref(), &seed, &options)
             .map_err(at("reference"))?;
-        warnings.extend(conversion_warnings(&path.report));
+        conversion = Some(path.report);
         refs.joint = Some(Arc::new(path.trajectory));
     }
     // the hand path is always logged as the tip reference when there is one
@@ -135,33 +137,51 @@ pub(crate) fn build(
         parts: refs.parts,
         repeats: refs.repeats,
         duration,
-        warnings,
+        conversion,
         q0,
         qd0,
     })
 }
 
-/// Joint-limit excursions and IK misses of a conversion, as run warnings
-/// (nothing is clamped).
-fn conversion_warnings(report: &ConversionReport) -> Vec<String> {
+/// Joint-limit excursions and IK misses of a conversion that fall inside
+/// a run of `run_end` seconds, as run warnings (nothing is clamped). The
+/// conversion covers the whole path; what happens after the run ends is
+/// left out, and a worst value beyond it is said to be.
+pub(crate) fn conversion_warnings(report: &ConversionReport, run_end: f64) -> Vec<String> {
     let mut out = Vec::new();
-    for v in &report.limit_violations {
+    for v in report.limit_violations.iter().filter(|v| v.first_time <= run_end) {
+        let worst = if v.worst_time <= run_end {
+            format!("worst {:.4} at t = {:.3} s", v.worst_value, v.worst_time)
+        } else {
+            format!("worst {:.4} after the run's end", v.worst_value)
+        };
         out.push(format!(
-            "joint {} `{}`: the IK reference leaves its limits [{:.4}, {:.4}] from t = {:.3} s ({} samples, worst {:.4} at t = {:.3} s); \
+            "joint {} `{}`: the IK reference leaves its limits [{:.4}, {:.4}] from t = {:.3} s ({worst}); \
              the plant does not enforce joint limits",
-            v.joint, v.name, v.lower, v.upper, v.first_time, v.samples, v.worst_value, v.worst_time
+            v.joint, v.name, v.lower, v.upper, v.first_time
         ));
     }
-    if let Some(f) = report.ik_failures.first() {
+    let misses: Vec<_> = report.ik_failures.iter().filter(|f| f.time <= run_end).collect();
+    if let Some(f) = misses.first() {
         out.push(format!(
             "IK missed its tolerance at {} samples (first at t = {:.3} s: residual {:.2e} m, {:.2e} rad)",
-            report.ik_failures.len(),
+            misses.len(),
             f.time,
             f.position_residual,
             f.orientation_residual
         ));
     }
     out
+}
+
+/// The configuration putting the tip at `target` (position only), by the
+/// project's IK from `seed` with its deterministic restarts, inside the
+/// joint limits.
+fn reach(nominal: &Model, target: Vector3<f64>, seed: &[f64]) -> Result<Vec<f64>, ScenarioError> {
+    let mut ik = IkSolver::for_tip(nominal, IkOptions::default()).map_err(at("initial.q"))?;
+    ik.solve(nominal, &IkTarget::Position(target), seed)
+        .map_err(at("initial.q"))?;
+    Ok(ik.solution().as_slice().to_vec())
 }
 
 /// `[initial]` over the reference's start: the joint reference at t = 0,
@@ -178,15 +198,7 @@ fn start_state(
         None => match (&refs.joint, &refs.default_q0, &refs.cartesian) {
             (Some(j), _, _) => j.sample_at(0.0).q.as_slice().to_vec(),
             (None, Some(q), _) => q.clone(),
-            (None, None, Some(h)) => armctl_sim::ik::position_ik(nominal, h.sample(0.0).position, seed)
-                .map_err(|_| {
-                    invalid(
-                        "initial.q",
-                        Problem::Required {
-                            by: "a hand path whose start point the IK cannot reach".into(),
-                        },
-                    )
-                })?,
+            (None, None, Some(h)) => reach(nominal, h.sample(0.0).position, seed)?,
             (None, None, None) => vec![0.0; n],
         },
     };
