@@ -2,46 +2,15 @@
 //! global allocator around a warm-started loop of steps on the PUMA 560.
 //! Only allocations of the measuring thread count (a thread-local flag), so
 //! the test harness's own threads cannot pollute the counter under load.
-#![allow(unsafe_code)] // a GlobalAlloc impl is unsafe by definition
 
 use armctl_control::*;
 use armctl_dynamics::robots;
+use armctl_test_support::{count_allocations, CountingAllocator};
 use armctl_trajectory::{CartesianSample, JointSample};
 use nalgebra::{UnitQuaternion, Vector3};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    /// Set while this thread measures (a const initialiser: no allocation).
-    static MEASURING: Cell<bool> = const { Cell::new(false) };
-}
-
-fn count() {
-    if MEASURING.try_with(Cell::get).unwrap_or(false) {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 fn measurement(k: usize) -> Measurement {
     let mut m = Measurement::zeros(6);
@@ -79,18 +48,19 @@ fn allocations_per_run(c: &mut dyn Controller) -> usize {
         c.step(&ms[k], &rs[k], &mut command).expect("step");
         c.applied(&applied);
     }
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    MEASURING.with(|m| m.set(true));
-    for k in 50..250 {
-        c.step(&ms[k], &rs[k], &mut command).expect("step");
-        c.applied(&applied);
-    }
-    MEASURING.with(|m| m.set(false));
-    ALLOCATIONS.load(Ordering::SeqCst) - before
+    count_allocations(|| {
+        for k in 50..250 {
+            c.step(&ms[k], &rs[k], &mut command).expect("step");
+            c.applied(&applied);
+        }
+    })
+    .1
 }
 
 #[test]
 fn every_controller_steps_without_allocating() {
+    // the counter is installed and sees an allocation (else every count is 0)
+    assert!(count_allocations(|| std::hint::black_box(vec![1u8; 8])).1 > 0);
     let model = robots::puma560();
     let n = model.nv();
     let t = 0.001;

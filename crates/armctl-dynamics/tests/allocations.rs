@@ -2,13 +2,9 @@
 //! global allocator fails the test on the first allocation inside a kernel.
 //! (The error paths allocate a joint name by design; they are not per-sample.)
 
-// A global allocator is unsafe by nature; this test binary is the one place we need it.
-#![allow(unsafe_code)]
-
 mod common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use armctl_test_support::{count_allocations, CountingAllocator};
 
 use armctl_dynamics::{
     aba, coriolis_matrix, coriolis_times_qd, crba, forward_kinematics, frame_jacobian, frame_pose,
@@ -17,35 +13,18 @@ use armctl_dynamics::{
 };
 use nalgebra::Vector6;
 
-struct Counting;
-
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 fn count<R>(f: impl FnOnce() -> R) -> (usize, R) {
-    let before = ALLOCS.load(Ordering::SeqCst);
-    let r = f();
-    (ALLOCS.load(Ordering::SeqCst) - before, r)
+    let (r, n) = count_allocations(f);
+    (n, r)
 }
 
 #[test]
 fn kernels_do_not_allocate() {
+    // the counter is installed and sees an allocation (else every count is 0)
+    assert!(count_allocations(|| std::hint::black_box(vec![1u8; 8])).1 > 0);
     // One test function so no other test thread allocates concurrently.
     for m in common::robots() {
         let n = m.nv();

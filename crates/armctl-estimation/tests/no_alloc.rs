@@ -2,11 +2,8 @@
 //! wraps the system one, and each update path (applied, skipped, breakdown,
 //! reset, projection, ceiling, directional; every form and size) is run
 //! between two reads of the counter.
-#![allow(unsafe_code)] // a GlobalAlloc impl is unsafe by definition
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use armctl_test_support::{count_allocations, CountingAllocator};
 
 use armctl_estimation::{
     DynMultiRls, DynRls, DynUdRls, EstimatorDiagnostics, FixedMultiRls, FixedRls, FixedUdRls, Guards,
@@ -14,45 +11,11 @@ use armctl_estimation::{
     TraceCeiling,
 };
 
-struct Counting;
-
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    // Only the measuring thread counts: the test harness allocates on its
-    // own threads at unpredictable times.
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-
-fn count() {
-    if COUNTING.try_with(Cell::get).unwrap_or(false) {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 fn allocations_during(f: impl FnOnce()) -> usize {
-    let before = ALLOCS.load(Ordering::SeqCst);
-    COUNTING.with(|c| c.set(true));
-    f();
-    COUNTING.with(|c| c.set(false));
-    ALLOCS.load(Ordering::SeqCst) - before
+    count_allocations(f).1
 }
 
 /// Regressors and targets that drive every branch: rich excitation, zero

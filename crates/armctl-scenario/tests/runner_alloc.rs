@@ -4,49 +4,13 @@
 //! combinations built from scenarios. Building the run allocates; running it
 //! must not.
 
-// A global allocator is unsafe by nature; this test binary is the one place we need it.
-#![allow(unsafe_code)]
-
 use armctl_scenario::{build, load_str};
 use armctl_sim::runner::NoObserver;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+use armctl_test_support::{count_allocations, CountingAllocator};
 use std::path::Path;
 
-struct Counting;
-
-thread_local! {
-    // Per thread: libtest's own threads and the other tests allocate too.
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-    static ALLOCS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count() {
-    if COUNTING.with(|c| c.get()) {
-        ALLOCS.with(|a| a.set(a.get() + 1));
-    }
-}
-
-fn allocations() -> usize {
-    ALLOCS.with(|a| a.get())
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 const CASES: &[(&str, &str)] = &[
     (
@@ -156,13 +120,9 @@ duration_s = 0.3
 
 #[test]
 fn the_counter_sees_allocations() {
-    COUNTING.with(|c| c.set(true));
-    let before = allocations();
-    let v: Vec<u64> = std::hint::black_box(vec![1, 2, 3]);
-    let after = allocations();
-    COUNTING.with(|c| c.set(false));
+    let (v, n) = count_allocations(|| std::hint::black_box(vec![1u64, 2, 3]));
     assert_eq!(v.len(), 3);
-    assert!(after > before);
+    assert!(n > 0);
 }
 
 #[test]
@@ -171,11 +131,7 @@ fn runner_step_path_allocates_nothing() {
         let loaded = load_str(text, label, Path::new(".")).unwrap();
         let mut built = build(&loaded).unwrap_or_else(|e| panic!("{label}: {e}"));
         let mut log = built.runner.new_log();
-        let before = allocations();
-        COUNTING.with(|c| c.set(true));
-        let result = built.runner.run_into(&mut log, &mut NoObserver);
-        COUNTING.with(|c| c.set(false));
-        let allocs = allocations() - before;
+        let (result, allocs) = count_allocations(|| built.runner.run_into(&mut log, &mut NoObserver));
         result.unwrap_or_else(|e| panic!("{label}: {e}"));
         assert!(log.len() > 10, "{label}: only {} samples", log.len());
         assert_eq!(

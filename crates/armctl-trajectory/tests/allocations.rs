@@ -4,44 +4,25 @@
 mod common;
 
 use armctl_dynamics::{forward_kinematics, frame_pose};
+use armctl_test_support::{count_allocations, CountingAllocator};
 use armctl_trajectory::{
     paper, CartesianTrajectory, IkOptions, IkSolver, IkTarget, JointSample, JointTrajectory, QuinticJoint,
     QuinticSpline, Sequence, TrapezoidalJoint,
 };
 use nalgebra::DVector;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-#[allow(unsafe_code)]
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 fn count<R>(f: impl FnOnce() -> R) -> (R, usize) {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    let r = f();
-    (r, ALLOCATIONS.load(Ordering::SeqCst) - before)
+    count_allocations(f)
 }
 
 // One test function, so no other test thread allocates while counting.
 #[test]
 fn per_sample_paths_do_not_allocate() {
+    // the counter is installed and sees an allocation (else every count is 0)
+    assert!(count_allocations(|| std::hint::black_box(vec![1u8; 8])).1 > 0);
     let line = paper::koivo_guo_line_run().unwrap();
     let circle = paper::koivo_guo_circle_run().unwrap();
     let curve = paper::li_han_curve17_scaled(0.5).unwrap();
