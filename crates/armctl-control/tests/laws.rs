@@ -539,6 +539,19 @@ fn model_errors_keep_their_source() {
     );
 }
 
+/// Joint reference of the STC comparisons: three phase-shifted sines.
+fn sine_reference(k: usize, t: f64) -> Reference {
+    let mut js = JointSample::zeros(3);
+    for j in 0..3 {
+        js.q[j] = 0.5 * ((k as f64) * 0.02 + j as f64).sin();
+        js.qd[j] = 0.5 * 0.02 / t * ((k as f64) * 0.02 + j as f64).cos();
+    }
+    Reference {
+        joint: Some(js),
+        cartesian: None,
+    }
+}
+
 /// Block STC with singleton groups and R = diag(b̂⁰ⱼ²) is the SISO STC with
 /// ε = b̂⁰²: the two implementations (fixed-size RLS vs the structured
 /// estimator) agree sample by sample.
@@ -556,15 +569,7 @@ fn block_stc_with_singleton_groups_equals_the_siso_stc() {
     let (mut us, mut ub) = ([0.0; 3], [0.0; 3]);
     let (mut q, mut qd) = ([0.0f64; 3], [0.0f64; 3]);
     for k in 0..400 {
-        let mut js = JointSample::zeros(3);
-        for j in 0..3 {
-            js.q[j] = 0.5 * ((k as f64) * 0.02 + j as f64).sin();
-            js.qd[j] = 0.5 * 0.02 / t * ((k as f64) * 0.02 + j as f64).cos();
-        }
-        let r = Reference {
-            joint: Some(js),
-            cartesian: None,
-        };
+        let r = sine_reference(k, t);
         let m = meas(&q, &qd);
         siso.step(&m, &r, &mut us).unwrap();
         block.step(&m, &r, &mut ub).unwrap();
@@ -605,15 +610,7 @@ fn the_ud_form_plugs_into_both_stcs() {
     let (mut q, mut qd) = ([0.0f64; 3], [0.0f64; 3]);
     let mut moved = 0.0f64;
     for k in 0..400 {
-        let mut js = JointSample::zeros(3);
-        for j in 0..3 {
-            js.q[j] = 0.5 * ((k as f64) * 0.02 + j as f64).sin();
-            js.qd[j] = 0.5 * 0.02 / t * ((k as f64) * 0.02 + j as f64).cos();
-        }
-        let r = Reference {
-            joint: Some(js),
-            cartesian: None,
-        };
+        let r = sine_reference(k, t);
         let m = meas(&q, &qd);
         cov.step(&m, &r, &mut uc).unwrap();
         ud.step(&m, &r, &mut uu).unwrap();
