@@ -1,8 +1,9 @@
 //! Shared checks and small allocation-free dense kernels used by every
 //! controller (gain validation, measurement checks, an in-place Cholesky).
 
-use crate::interface::{ControlError, Measurement};
+use crate::interface::{ControlError, Measurement, Reference, ReferenceKind};
 use armctl_dynamics::{DynamicsError, FrameId, Model};
+use armctl_trajectory::JointSample;
 use nalgebra::DMatrix;
 
 /// A gain that must be finite and ≥ 0.
@@ -122,6 +123,27 @@ pub(crate) fn zeroed_on_error(
         command.fill(0.0);
     }
     result
+}
+
+/// The joint part of `reference`, each vector of length `n`.
+pub(crate) fn joint_reference(reference: &Reference, n: usize) -> Result<&JointSample, ControlError> {
+    let s = reference.joint.as_ref().ok_or(ControlError::MissingReference {
+        needed: ReferenceKind::Joint,
+    })?;
+    for (what, len) in [
+        ("reference.q", s.q.len()),
+        ("reference.qd", s.qd.len()),
+        ("reference.qdd", s.qdd.len()),
+    ] {
+        if len != n {
+            return Err(ControlError::DimensionMismatch {
+                what: what.to_string(),
+                expected: n,
+                got: len,
+            });
+        }
+    }
+    Ok(s)
 }
 
 /// Every entry finite, else a typed error naming the first bad joint.

@@ -41,7 +41,9 @@ mod siso;
 pub use block::{BlockStc, BlockStcConfig, BlockWeight};
 pub use siso::{SisoStc, SisoStcConfig};
 
-use crate::interface::{ControlError, Reference, ReferenceKind};
+use crate::util::joint_reference;
+
+use crate::interface::ControlError;
 use crate::util;
 use armctl_estimation::ParamBound;
 use armctl_trajectory::JointSample;
@@ -186,26 +188,6 @@ pub(super) fn velocity_reference(
         VelocityReference::Literal => reference.qd[j],
     };
     vd + c * (h.yd1 - h.y1) / period
-}
-
-pub(super) fn joint_reference(reference: &Reference, n: usize) -> Result<&JointSample, ControlError> {
-    let s = reference.joint.as_ref().ok_or(ControlError::MissingReference {
-        needed: ReferenceKind::Joint,
-    })?;
-    for (what, len) in [
-        ("reference.q", s.q.len()),
-        ("reference.qd", s.qd.len()),
-        ("reference.qdd", s.qdd.len()),
-    ] {
-        if len != n {
-            return Err(ControlError::DimensionMismatch {
-                what: what.to_string(),
-                expected: n,
-                got: len,
-            });
-        }
-    }
-    Ok(s)
 }
 
 /// Koivo–Guo (24): u = b̂⁰ / (b̂⁰² + ε) · e, with e = v* − â² v(k−1) − b̂¹ u(k−1) − ĥ.
