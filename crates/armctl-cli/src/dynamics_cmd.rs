@@ -1,4 +1,4 @@
-//! `armctl dynamics --model M [--tip LINK] --states FILE [--output FILE]`: evaluates the
+//! `armctl dynamics --model M [--tip LINK] --states FILE [--output FILE] [--regressor]`: evaluates the
 //! kinematics and dynamics of a model on states read from a JSON Lines file
 //! and writes one JSON line per state, in the format of the reference
 //! fixtures (`crates/armctl-dynamics/tests/fixtures/README.md`), so the output
@@ -12,7 +12,7 @@ use std::path::PathBuf;
 use armctl_dynamics::{robots, Model, ModelError};
 
 use crate::io::{self, Output, STDIO};
-use crate::states::{evaluate, header_line, parse_state};
+use crate::states::{evaluate_with, header_line, parse_state};
 use crate::CliError;
 
 /// The model options shared by `inspect` and `dynamics`.
@@ -32,7 +32,8 @@ pub struct ModelArgs {
 #[command(
     after_help = "Input lines: {\"q\": [...], \"qd\": [...], \"qdd\": [...], \"tau\": [...]} \
     (only q required); output keys: tip_pose, jacobian, mass_matrix, inverse_dynamics, gravity, \
-    coriolis_times_qd, forward_dynamics (see the crate README).\n\nExamples:\n  \
+    coriolis_times_qd, forward_dynamics, and with --regressor torque_regressor, dynamic_parameters \
+    (see the crate README).\n\nExamples:\n  \
     armctl dynamics --model puma560 --states states.jsonl\n  \
     echo '{\"q\": [0, 0.5]}' | armctl dynamics --model planar_2r --states -"
 )]
@@ -45,6 +46,10 @@ pub struct DynamicsArgs {
     /// Where to write the results; `-` is standard output. A file appears only once complete.
     #[arg(short, long, value_name = "FILE", default_value = STDIO)]
     output: PathBuf,
+    /// Also write `torque_regressor` (Y(q, q̇, q̈), n × 10n row-major, Pinocchio's
+    /// parameter order) and `dynamic_parameters` (the model's π, so τ = Y π).
+    #[arg(long)]
+    regressor: bool,
 }
 
 /// Runs the subcommand.
@@ -72,7 +77,7 @@ pub fn main(args: DynamicsArgs) -> Result<(), CliError> {
             continue;
         };
         line_buf.clear();
-        evaluate(&model, &mut data, tip, &state, &mut line_buf).map_err(at)?;
+        evaluate_with(&model, &mut data, tip, &state, args.regressor, &mut line_buf).map_err(at)?;
         out.write_str(&line_buf)?;
     }
     out.finish()

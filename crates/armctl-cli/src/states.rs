@@ -225,6 +225,21 @@ pub fn evaluate(
     s: &State,
     out: &mut String,
 ) -> Result<(), StateError> {
+    evaluate_with(model, data, tip, s, false, out)
+}
+
+/// [`evaluate`], and with `regressor` also `torque_regressor` (Y(q, q̇, q̈),
+/// n × 10n row-major, body columns in Pinocchio's parameter order, as
+/// `computeJointTorqueRegressor`) and `dynamic_parameters` (the model's π,
+/// so `inverse_dynamics` = Y π).
+pub fn evaluate_with(
+    model: &Model,
+    data: &mut Data,
+    tip: FrameId,
+    s: &State,
+    regressor: bool,
+    out: &mut String,
+) -> Result<(), StateError> {
     let n = model.nv();
     let err = StateError::Dynamics;
 
@@ -262,7 +277,17 @@ pub fn evaluate(
         .as_slice()
         .to_vec();
 
-    let fields: [(&str, &[f64]); 11] = [
+    let (torque_regressor, dynamic_parameters) = if regressor {
+        let y = dynamics::torque_regressor(model, data, &s.q, &s.qd, &s.qdd).map_err(err)?;
+        let rows: Vec<f64> = (0..y.nrows())
+            .flat_map(|r| (0..y.ncols()).map(move |c| (r, c)))
+            .map(|(r, c)| y[(r, c)])
+            .collect();
+        (rows, model.dynamic_parameters().as_slice().to_vec())
+    } else {
+        (Vec::new(), Vec::new())
+    };
+    let mut fields: Vec<(&str, &[f64])> = vec![
         ("q", &s.q),
         ("qd", &s.qd),
         ("qdd", &s.qdd),
@@ -275,6 +300,10 @@ pub fn evaluate(
         ("coriolis_times_qd", &coriolis),
         ("forward_dynamics", &forward),
     ];
+    if regressor {
+        fields.push(("torque_regressor", &torque_regressor));
+        fields.push(("dynamic_parameters", &dynamic_parameters));
+    }
     out.push('{');
     for (k, (key, values)) in fields.iter().enumerate() {
         if k > 0 {

@@ -333,7 +333,7 @@ impl Summariser {
         let status = match error {
             None => RunStatus::Ok,
             Some(SimError::Diverged { .. }) => RunStatus::Diverged,
-            Some(SimError::Control { .. }) => RunStatus::ControllerFailed,
+            Some(SimError::Control { .. } | SimError::NonFiniteCommand { .. }) => RunStatus::ControllerFailed,
             Some(_) => RunStatus::Failed,
         };
         let final_parameters = if self.samples == 0 {

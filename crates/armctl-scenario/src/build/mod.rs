@@ -163,7 +163,7 @@ impl Builder {
         let warnings = warnings::run_warnings(
             &nominal,
             &refs.reference,
-            &refs.ik_misses,
+            refs.conversion.as_ref(),
             config.duration,
             c.period_s,
         );

@@ -1,8 +1,10 @@
 //! `[reference]` and `[initial]`: the named path (a hand path, or a joint
 //! path), time scaling, repeats, out-and-back and holds with their labelled
 //! windows; the IK conversion of a hand path for a controller that reads
-//! joints (its IK misses are kept for the run's warnings,
-//! [`super::warnings`]); and the start state.
+//! joints (its IK misses and joint-limit excursions become warnings,
+//! over the run only: [`super::warnings`]); and the start state (on a hand
+//! path, the project's [`IkSolver`](armctl_trajectory::IkSolver) at the
+//! path's start point).
 
 use super::joint_list;
 use super::Part;
@@ -12,8 +14,8 @@ use armctl_control::{Controller, ReferenceKind};
 use armctl_dynamics::Model;
 use armctl_sim::{ReferenceSource, TrajectoryReference};
 use armctl_trajectory::{
-    self as traj, cartesian_to_joint, CartesianTrajectory, ConversionOptions, JointTrajectory,
-    OrientationMode, SharedPath,
+    self as traj, cartesian_to_joint, CartesianTrajectory, ConversionOptions, ConversionReport, IkOptions,
+    IkSolver, IkTarget, JointTrajectory, OrientationMode, SharedPath,
 };
 use nalgebra::{DVector, Vector3};
 use std::sync::Arc;
@@ -26,7 +28,8 @@ pub(crate) struct ReferenceParts {
     pub parts: Vec<Part>,
     pub repeats: Vec<Part>,
     pub duration: f64,
-    pub ik_misses: Vec<super::warnings::IkMiss>,
+    /// The IK conversion's report, when a hand path was converted.
+    pub conversion: Option<ConversionReport>,
     pub q0: Vec<f64>,
     pub qd0: Vec<f64>,
 }
@@ -103,7 +106,7 @@ pub(crate) fn build(
         Some(v) => joint_list("reference.ik_seed", v, n)?,
         None => traj::mid_range(nominal),
     };
-    let mut ik_misses = Vec::new();
+    let mut conversion = None;
     if let (true, None, Some(hand)) = (needs_joint, &refs.joint, &refs.cartesian) {
         let mut options = ConversionOptions::new(period);
         if n < 6 {
@@ -111,14 +114,7 @@ pub(crate) fn build(
         }
         let path = cartesian_to_joint(nominal, nominal.tip(), hand.as_ref(), &seed, &options)
             .map_err(at("reference"))?;
-        // joint-limit excursions are checked over the run, not the whole
-        // path, once the run's length is known (super::warnings)
-        ik_misses.extend(
-            path.report
-                .ik_failures
-                .iter()
-                .map(|f| (f.time, f.position_residual, f.orientation_residual)),
-        );
+        conversion = Some(path.report);
         refs.joint = Some(Arc::new(path.trajectory));
     }
     // the hand path is always logged as the tip reference when there is one
@@ -142,10 +138,20 @@ pub(crate) fn build(
         parts: refs.parts,
         repeats: refs.repeats,
         duration,
-        ik_misses,
+        conversion,
         q0,
         qd0,
     })
+}
+
+/// The configuration putting the tip at `target` (position only), by the
+/// project's IK from `seed` with its deterministic restarts, inside the
+/// joint limits.
+fn reach(nominal: &Model, target: Vector3<f64>, seed: &[f64]) -> Result<Vec<f64>, ScenarioError> {
+    let mut ik = IkSolver::for_tip(nominal, IkOptions::default()).map_err(at("initial.q"))?;
+    ik.solve(nominal, &IkTarget::Position(target), seed)
+        .map_err(at("initial.q"))?;
+    Ok(ik.solution().as_slice().to_vec())
 }
 
 /// `[initial]` over the reference's start: the joint reference at t = 0,
@@ -162,15 +168,7 @@ fn start_state(
         None => match (&refs.joint, &refs.default_q0, &refs.cartesian) {
             (Some(j), _, _) => j.sample_at(0.0).q.as_slice().to_vec(),
             (None, Some(q), _) => q.clone(),
-            (None, None, Some(h)) => armctl_sim::ik::position_ik(nominal, h.sample(0.0).position, seed)
-                .map_err(|_| {
-                    invalid(
-                        "initial.q",
-                        Problem::Required {
-                            by: "a hand path whose start point the IK cannot reach".into(),
-                        },
-                    )
-                })?,
+            (None, None, Some(h)) => reach(nominal, h.sample(0.0).position, seed)?,
             (None, None, None) => vec![0.0; n],
         },
     };

@@ -6,16 +6,12 @@
 
 use armctl_dynamics::Model;
 use armctl_sim::TrajectoryReference;
-use armctl_trajectory::JointSample;
+use armctl_trajectory::{ConversionReport, JointSample};
 use nalgebra::Vector3;
 
 /// At most this many reference samples are checked; a longer run is
 /// checked at evenly spaced times (multiples of the controller period).
 const MAX_CHECKS: usize = 200_000;
-
-/// One IK miss of a hand path's conversion: time (s), position residual
-/// (m), orientation residual (rad).
-pub(crate) type IkMiss = (f64, f64, f64);
 
 /// The sample times checked over a run of `duration` s at period `period`:
 /// `k · stride · period`, the last sample included.
@@ -93,11 +89,13 @@ pub(crate) fn reach(model: &Model) -> Option<(usize, Vector3<f64>, f64)> {
 
 /// The warnings of a run of `duration` s at period `period` with
 /// `reference` on `model` (the nominal model: its limits and reach), given
-/// the IK misses of the hand path's conversion (kept when within the run).
+/// the report of the hand path's IK conversion, if any (its misses within
+/// the run are warned about; its limit excursions, over the whole path, are
+/// not used: the joint reference is checked over the run instead).
 pub(crate) fn run_warnings(
     model: &Model,
     reference: &TrajectoryReference,
-    ik_misses: &[IkMiss],
+    conversion: Option<&ConversionReport>,
     duration: f64,
     period: f64,
 ) -> Vec<String> {
@@ -152,17 +150,18 @@ pub(crate) fn run_warnings(
             ));
         }
     }
-    let misses: Vec<&IkMiss> = ik_misses
+    let misses: Vec<_> = conversion
         .iter()
-        .filter(|m| m.0 <= duration + 1e-9 * period)
+        .flat_map(|r| &r.ik_failures)
+        .filter(|f| f.time <= duration + 1e-9 * period)
         .collect();
     if let Some(f) = misses.first() {
         out.push(format!(
             "IK missed its tolerance at {} samples (first at t = {:.3} s: residual {:.2e} m, {:.2e} rad)",
             misses.len(),
-            f.0,
-            f.1,
-            f.2
+            f.time,
+            f.position_residual,
+            f.orientation_residual
         ));
     }
     out
