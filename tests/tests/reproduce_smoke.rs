@@ -60,8 +60,19 @@ fn quick_reproduce_writes_a_complete_finite_summary() {
         let paper = e["paper"].as_str().unwrap();
         assert!(paper == "koivo-guo" || paper == "li-han", "{id}: paper {paper}");
         assert!(!e["claim"].as_str().unwrap().is_empty(), "{id}: no claim");
-        let pass = e["pass"].as_bool().expect("pass is a bool");
-        if !pass {
+        let kind = e["kind"].as_str().expect("kind is a string");
+        assert!(
+            ["claim", "baseline", "extra"].contains(&kind),
+            "{id}: kind {kind}"
+        );
+        // `pass` is a boolean for claims and null otherwise; every entry
+        // says whether its criterion was met.
+        let met = e["criterion_met"].as_bool().expect("criterion_met is a bool");
+        match kind {
+            "claim" => assert_eq!(e["pass"].as_bool(), Some(met), "{id}: pass"),
+            _ => assert!(e["pass"].is_null(), "{id}: pass of a {kind} must be null"),
+        }
+        if !met {
             assert!(
                 e["error"].as_str().is_some_and(|s| !s.is_empty()),
                 "{id}: failed without an error"
@@ -72,7 +83,16 @@ fn quick_reproduce_writes_a_complete_finite_summary() {
         assert!(has_run, "{id} did not run: {}", e["error"]);
         for (name, v) in metrics {
             let values: Vec<f64> = match v {
-                serde_json::Value::Array(a) => a.iter().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect(),
+                // a list, or a table (rows of lists)
+                serde_json::Value::Array(a) => a
+                    .iter()
+                    .flat_map(|x| match x {
+                        serde_json::Value::Array(row) => {
+                            row.iter().map(|y| y.as_f64().unwrap_or(f64::NAN)).collect()
+                        }
+                        other => vec![other.as_f64().unwrap_or(f64::NAN)],
+                    })
+                    .collect(),
                 other => vec![other.as_f64().unwrap_or(f64::NAN)],
             };
             assert!(!values.is_empty(), "{id}: {name} is empty");
@@ -160,5 +180,12 @@ fn quick_reproduce_writes_a_complete_finite_summary() {
         );
     }
     assert!(report.contains("Quick mode"));
+    // The headline counts claims only.
+    let claims = experiments.iter().filter(|e| e["kind"] == "claim").count();
+    let met = experiments.iter().filter(|e| e["pass"] == true).count();
+    assert!(
+        report.contains(&format!("**{met} of {claims} claims reproduced.**")),
+        "REPORT.md headline"
+    );
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -20,7 +20,7 @@ pub mod progress;
 pub mod report;
 pub mod scenarios;
 
-pub use model::{Ctx, Experiment, FigureOut, Metric, Outcome, Paper, Record, RunFailure};
+pub use model::{Ctx, Experiment, FigureOut, Kind, Metric, Outcome, Paper, Record, RunFailure};
 pub use report::Summary;
 
 use rayon::prelude::*;
@@ -252,7 +252,7 @@ fn run_one(e: &Experiment, ctx: &Ctx) -> Ran {
 }
 
 fn record(e: &Experiment, r: &Ran) -> Record {
-    let (metrics, pass, error, run_failed, logs) = match &r.outcome {
+    let (metrics, met, error, run_failed, logs) = match &r.outcome {
         Ok(o) => (
             o.metrics.iter().cloned().collect(),
             o.pass,
@@ -269,10 +269,12 @@ fn record(e: &Experiment, r: &Ran) -> Record {
     Record {
         id: e.id.to_string(),
         paper: e.paper,
+        kind: e.kind,
         claim: e.claim.to_string(),
         criterion: e.criterion.to_string(),
         metrics,
-        pass,
+        pass: (e.kind == Kind::Claim).then_some(met),
+        criterion_met: met,
         error,
         run_failed,
         figures: r.figures.iter().map(|(p, _)| p.clone()).collect(),

@@ -88,12 +88,11 @@ fn main() -> ExitCode {
             match xtask::reproduce(&opts) {
                 Ok(summary) => {
                     let failed = summary.run_failures();
-                    let not_passed = summary.not_passed();
-                    let n = summary.experiments.len();
+                    let not_passed = summary.claims_not_met();
+                    let (met, claims) = summary.claims_met();
                     eprintln!(
-                        "xtask: {} of {n} experiments passed, {} did not pass, {} could not run; {:.1} s; report: {}",
-                        n - failed.len() - not_passed.len(),
-                        not_passed.len(),
+                        "xtask: {met} of {claims} claims reproduced ({} entries with baselines and extras), {} could not run; {:.1} s; report: {}",
+                        summary.experiments.len(),
                         failed.len(),
                         summary.wall_time_s,
                         opts.out_dir.join("REPORT.md").display()

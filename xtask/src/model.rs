@@ -34,6 +34,32 @@ impl Paper {
     }
 }
 
+/// What a summary entry is: a claim of a paper (judged, counted in the
+/// headline), a baseline (another method on the same task, judged by the
+/// task's criterion for comparison only) or an extra (an experiment of ours
+/// that the papers do not run).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Kind {
+    /// A claim of the paper.
+    Claim,
+    /// A comparison method on a paper's task.
+    Baseline,
+    /// An experiment the papers do not run.
+    Extra,
+}
+
+impl Kind {
+    /// The name used in `summary.json` and the report.
+    pub fn id(self) -> &'static str {
+        match self {
+            Kind::Claim => "claim",
+            Kind::Baseline => "baseline",
+            Kind::Extra => "extra",
+        }
+    }
+}
+
 /// A metric value: a number or a list (per joint, per speed, ...), SI units.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
@@ -42,6 +68,8 @@ pub enum Metric {
     Number(f64),
     /// A list of numbers.
     List(Vec<f64>),
+    /// A table: one row per case (payload, speed, …), one column per joint.
+    Table(Vec<Vec<f64>>),
 }
 
 impl Metric {
@@ -50,6 +78,7 @@ impl Metric {
         match self {
             Metric::Number(x) => x.is_finite(),
             Metric::List(v) => v.iter().all(|x| x.is_finite()),
+            Metric::Table(rows) => rows.iter().flatten().all(|x| x.is_finite()),
         }
     }
 }
@@ -72,6 +101,13 @@ impl fmt::Display for Metric {
             Metric::List(v) => {
                 let items: Vec<String> = v.iter().map(|x| num(*x)).collect();
                 write!(f, "[{}]", items.join(", "))
+            }
+            Metric::Table(rows) => {
+                let rows: Vec<String> = rows
+                    .iter()
+                    .map(|r| format!("[{}]", r.iter().map(|x| num(*x)).collect::<Vec<_>>().join(", ")))
+                    .collect();
+                write!(f, "[{}]", rows.join(", "))
             }
         }
     }
@@ -116,6 +152,10 @@ impl Outcome {
     /// Adds a list metric.
     pub fn list(&mut self, name: &str, v: Vec<f64>) {
         self.metrics.push((name.to_string(), Metric::List(v)));
+    }
+    /// Adds a table metric (rows of equal length).
+    pub fn table(&mut self, name: &str, rows: Vec<Vec<f64>>) {
+        self.metrics.push((name.to_string(), Metric::Table(rows)));
     }
     /// Looks a metric up by name.
     pub fn metric(&self, name: &str) -> Option<&Metric> {
@@ -175,6 +215,8 @@ pub struct Experiment {
     pub id: &'static str,
     /// Which paper.
     pub paper: Paper,
+    /// Claim, baseline or extra.
+    pub kind: Kind,
     /// One-line title for the report.
     pub title: &'static str,
     /// The paper's claim, in the paper's terms.
@@ -198,14 +240,19 @@ pub struct Record {
     pub id: String,
     /// `koivo-guo` or `li-han`.
     pub paper: Paper,
-    /// The paper's claim.
+    /// `claim`, `baseline` or `extra`.
+    pub kind: Kind,
+    /// The paper's claim (for a baseline or an extra: what it shows).
     pub claim: String,
     /// The criterion `pass` is judged by.
     pub criterion: String,
     /// Metrics (SI units).
     pub metrics: std::collections::BTreeMap<String, Metric>,
-    /// Claim met.
-    pub pass: bool,
+    /// Claim met: a boolean for claims, `null` for baselines and extras.
+    pub pass: Option<bool>,
+    /// Whether the run meets its criterion (for every kind; for a claim it
+    /// equals `pass`). False when it could not run.
+    pub criterion_met: bool,
     /// Why not, when not; or why it could not run.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,

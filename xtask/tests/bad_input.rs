@@ -41,7 +41,7 @@ fn missing_and_broken_scenarios_are_reported_and_the_rest_runs() {
     let by_id = |id: &str| summary.experiments.iter().find(|e| e.id == id).unwrap();
 
     let line = by_id("koivo_guo_line");
-    assert!(line.run_failed && !line.pass);
+    assert!(line.run_failed && line.pass == Some(false) && !line.criterion_met);
     let err = line.error.as_deref().unwrap();
     assert!(
         err.contains("kg_line_siso.toml") && err.contains("period_ms"),
@@ -85,6 +85,7 @@ fn missing_and_broken_scenarios_are_reported_and_the_rest_runs() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let e = &json["experiments"][0];
     assert_eq!(e["pass"], false);
+    assert_eq!(e["kind"], "claim");
     assert!(e["error"].as_str().unwrap().contains("period_ms"));
 
     let _ = std::fs::remove_dir_all(scenarios);

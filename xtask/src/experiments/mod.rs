@@ -8,7 +8,7 @@
 pub mod koivo_guo;
 pub mod li_han;
 
-use crate::model::{Ctx, Experiment, Outcome, Paper, RunFailure};
+use crate::model::{Ctx, Experiment, Kind, Outcome, Paper, RunFailure};
 
 /// Which controller runs a task: the paper's, or a baseline.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -91,10 +91,12 @@ const BASELINE_CT: &str = "Baseline (not a claim of the paper): computed torque 
 
 /// Every experiment, in report order.
 pub fn registry() -> Vec<Experiment> {
+    use Kind::{Baseline, Claim, Extra};
     use Paper::{KoivoGuo, LiHan};
-    let e = |id, paper, title, claim, criterion, run| Experiment {
+    let e = |id, paper, kind, title, claim, criterion, run| Experiment {
         id,
         paper,
+        kind,
         title,
         claim,
         criterion,
@@ -105,6 +107,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "koivo_guo_line",
             KoivoGuo,
+            Claim,
             "SISO self-tuning control, straight-line hand path (Trajectory 1, Fig. 3)",
             "With one STC per joint (eqs. 22–24) the response oscillates at first, then settles onto the nominal trajectory.",
             KG_CONVERGENCE,
@@ -113,6 +116,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "koivo_guo_circle",
             KoivoGuo,
+            Claim,
             "SISO self-tuning control, circular hand path (Trajectory 2)",
             "With one STC per joint (eqs. 22–24) the response oscillates at first, then settles onto the nominal trajectory.",
             KG_CONVERGENCE,
@@ -121,6 +125,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "koivo_guo_line_literal",
             KoivoGuo,
+            Claim,
             "SISO STC with the paper's exact settings, straight line",
             "The paper's settings as printed (θ̂(0) = [1, 0, 0, 0], P(0) = 10⁴ I, ε = b̂⁰(k−1)², μ = 0.95, no floor on b̂⁰, no covariance guard, computed u in the regressor) give the Fig. 3 response.",
             KG_CONVERGENCE,
@@ -129,6 +134,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "koivo_guo_repeat",
             KoivoGuo,
+            Claim,
             "Estimator memory over a repeated move",
             "The parameters 'remember' their values along a repeated trajectory: repeating the line move (out and back, 5 times, no estimator reset) needs no new start-up transient.",
             "every repeat after the first has an RMS error over the revolute joints at most that of the first repeat",
@@ -137,6 +143,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "koivo_guo_payload",
             KoivoGuo,
+            Claim,
             "Payload 0–4 lb, straight line",
             "Payloads from 0 to 4 lb give similar responses.",
             "the largest of the per-payload max errors (revolute joints) is at most 1.5 × the smallest",
@@ -145,6 +152,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "koivo_guo_mimo_line",
             KoivoGuo,
+            Claim,
             "Block MIMO self-tuning control, straight line (Case 2, eqs. 25–30)",
             "The block MIMO STC (two groups of 3 joints, full 3×3 A₂ blocks, law (30)) controls the arm; the paper omits the numbers.",
             KG_CONVERGENCE,
@@ -153,6 +161,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "koivo_guo_mimo_circle",
             KoivoGuo,
+            Claim,
             "Block MIMO self-tuning control, circle (Case 2, eqs. 25–30)",
             "The block MIMO STC (two groups of 3 joints, full 3×3 A₂ blocks, law (30)) controls the arm; the paper omits the numbers.",
             KG_CONVERGENCE,
@@ -161,19 +170,21 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "koivo_guo_period_sweep",
             KoivoGuo,
+            Claim,
             "Sample period T ∈ {5, 10, 16} ms, straight line",
             "Sampling at 60 Hz or faster (T ≤ 16 ms) gives smooth control.",
             "at each of T = 5, 10 and 16 ms the line run meets the koivo_guo_line criterion",
             koivo_guo::period_sweep,
         ),
-        e("koivo_guo_line_joint_pd_ik", KoivoGuo, "Baseline: joint PD on the straight line", BASELINE_PD, KG_CONVERGENCE, kg_line_pd),
-        e("koivo_guo_line_computed_torque", KoivoGuo, "Baseline: computed torque on the straight line", BASELINE_CT, KG_CONVERGENCE, kg_line_ct),
-        e("koivo_guo_circle_joint_pd_ik", KoivoGuo, "Baseline: joint PD on the circle", BASELINE_PD, KG_CONVERGENCE, kg_circle_pd),
-        e("koivo_guo_circle_computed_torque", KoivoGuo, "Baseline: computed torque on the circle", BASELINE_CT, KG_CONVERGENCE, kg_circle_ct),
+        e("koivo_guo_line_joint_pd_ik", KoivoGuo, Baseline, "Baseline: joint PD on the straight line", BASELINE_PD, KG_CONVERGENCE, kg_line_pd),
+        e("koivo_guo_line_computed_torque", KoivoGuo, Baseline, "Baseline: computed torque on the straight line", BASELINE_CT, KG_CONVERGENCE, kg_line_ct),
+        e("koivo_guo_circle_joint_pd_ik", KoivoGuo, Baseline, "Baseline: joint PD on the circle", BASELINE_PD, KG_CONVERGENCE, kg_circle_pd),
+        e("koivo_guo_circle_computed_torque", KoivoGuo, Baseline, "Baseline: computed torque on the circle", BASELINE_CT, KG_CONVERGENCE, kg_circle_ct),
         // ---------------------------------------------------------------- Li–Han
         e(
             "li_han_3dof_curve",
             LiHan,
+            Claim,
             "3-DOF arm, smooth space curve at 20 cm/s, constant gain (Fig. 3)",
             "The transpose-Jacobian law (14) tracks a smooth space curve at a hand speed of 20 cm/s with a maximum error of about 3 cm.",
             LH_CURVE_CRITERION,
@@ -182,6 +193,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "li_han_3dof_speed_sweep",
             LiHan,
+            Claim,
             "3-DOF arm, the curve at several hand speeds, constant and nonlinear gain",
             "The tracking error grows with the hand speed.",
             "with the constant gain, the max hand error after the start transient increases strictly with speed over 0.1, 0.2, 0.3, 0.4 m/s (the nonlinear gain (18) is reported beside it, not judged)",
@@ -190,6 +202,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "li_han_3dof_lines",
             LiHan,
+            Claim,
             "3-DOF arm, three straight lines approaching the singular origin (Fig. 4)",
             "On three lines, each closer to the singular origin and the last through it, the error grows near the singularity and tracking continues.",
             "the max hand error on the line through the origin exceeds that on the farthest line, and tracking continues: the hand error at the end of the last line is ≤ 0.03 m (the paper's error scale)",
@@ -198,6 +211,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "li_han_3dof_triangle",
             LiHan,
+            Claim,
             "3-DOF arm, the hard triangle (Fig. 5)",
             "On the triangle (0.5,0,0) → (0,0.5,0) → (0,0,0.5) → back, segments 1 and 2 track well and segment 3 fails; one singular value of J drops to zero on segment 3.",
             "max hand error on segment 3 > 2 × the larger of segments 1 and 2, and the smallest singular value of the 3×3 position Jacobian on segment 3 is ≤ 5 % of its value at the start of segment 1",
@@ -206,14 +220,16 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "li_han_3dof_moving_target",
             LiHan,
-            "3-DOF arm, tracking a moving target from rest (Fig. 6)",
-            "Starting from rest, the hand catches up with a moving target and tracks it.",
+            Extra,
+            "Extra: 3-DOF arm catching a moving target from rest",
+            "Not a claim of the paper: its Fig. 6 (\"tracking a moving target from rest\") is the PUMA 560 on curve (17) (docs/papers.md, \"The simulations\"). Ours: starting at rest, the 3-DOF hand catches up with a target moving in a straight line and tracks it.",
             "the hand comes within 1 cm of the target and stays within 1 cm until the end of the run",
             lh_moving,
         ),
         e(
             "li_han_puma_curve17",
             LiHan,
+            Claim,
             "PUMA 560, curve (17), nonlinear gain (18)",
             "With the nonlinear gain (18) the PUMA 560 tracks curve (17) with an absolute error below 1 mm.",
             LH_PUMA_CRITERION,
@@ -222,6 +238,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "li_han_puma_curve17_fast",
             LiHan,
+            Claim,
             "PUMA 560, curve (17) time-scaled to 0.5 m/s peak, nonlinear gain (18)",
             "The text states a hand speed of 0.5 m/s with an error below 1 mm (curve (17) as written peaks near 0.18 m/s; this run is time-scaled to 0.5 m/s).",
             LH_PUMA_CRITERION,
@@ -230,6 +247,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "li_han_puma_curve17_constant_gain",
             LiHan,
+            Claim,
             "PUMA 560, curve (17), constant gain β = 300 N/m",
             "A constant gain makes the restoring force vanish as ΔX → 0 and limits accuracy; the nonlinear gain (18) is what buys the < 1 mm.",
             "the max hand error after settling with the constant gain is larger than with the gain (18) on the same run (both run here)",
@@ -238,16 +256,18 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "li_han_puma_curve17_fast_constant_gain",
             LiHan,
+            Claim,
             "PUMA 560, curve (17) at 0.5 m/s, constant gain β = 300 N/m",
             "A constant gain makes the restoring force vanish as ΔX → 0 and limits accuracy; the nonlinear gain (18) is what buys the < 1 mm.",
             "the max hand error after settling with the constant gain is larger than with the gain (18) on the same run (both run here)",
             li_han::puma_curve17_fast_constant_gain,
         ),
-        e("li_han_3dof_curve_joint_pd_ik", LiHan, "Baseline: joint PD, 3-DOF curve", BASELINE_PD, LH_CURVE_CRITERION, lh_curve_pd),
-        e("li_han_3dof_curve_computed_torque", LiHan, "Baseline: computed torque, 3-DOF curve", BASELINE_CT, LH_CURVE_CRITERION, lh_curve_ct),
+        e("li_han_3dof_curve_joint_pd_ik", LiHan, Baseline, "Baseline: joint PD, 3-DOF curve", BASELINE_PD, LH_CURVE_CRITERION, lh_curve_pd),
+        e("li_han_3dof_curve_computed_torque", LiHan, Baseline, "Baseline: computed torque, 3-DOF curve", BASELINE_CT, LH_CURVE_CRITERION, lh_curve_ct),
         e(
             "li_han_3dof_lines_joint_pd_ik",
             LiHan,
+            Baseline,
             "Baseline: joint PD, 3-DOF lines",
             BASELINE_PD,
             "as li_han_3dof_lines",
@@ -256,6 +276,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "li_han_3dof_lines_computed_torque",
             LiHan,
+            Baseline,
             "Baseline: computed torque, 3-DOF lines",
             BASELINE_CT,
             "as li_han_3dof_lines",
@@ -264,6 +285,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "li_han_3dof_triangle_joint_pd_ik",
             LiHan,
+            Baseline,
             "Baseline: joint PD, 3-DOF triangle",
             BASELINE_PD,
             "as li_han_3dof_triangle",
@@ -272,6 +294,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "li_han_3dof_triangle_computed_torque",
             LiHan,
+            Baseline,
             "Baseline: computed torque, 3-DOF triangle",
             BASELINE_CT,
             "as li_han_3dof_triangle",
@@ -280,6 +303,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "li_han_3dof_moving_target_joint_pd_ik",
             LiHan,
+            Baseline,
             "Baseline: joint PD, 3-DOF moving target",
             BASELINE_PD,
             "as li_han_3dof_moving_target",
@@ -288,15 +312,17 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "li_han_3dof_moving_target_computed_torque",
             LiHan,
+            Baseline,
             "Baseline: computed torque, 3-DOF moving target",
             BASELINE_CT,
             "as li_han_3dof_moving_target",
             lh_moving_ct,
         ),
-        e("li_han_puma_curve17_joint_pd_ik", LiHan, "Baseline: joint PD, PUMA curve (17)", BASELINE_PD, LH_PUMA_CRITERION, lh_puma_pd),
+        e("li_han_puma_curve17_joint_pd_ik", LiHan, Baseline, "Baseline: joint PD, PUMA curve (17)", BASELINE_PD, LH_PUMA_CRITERION, lh_puma_pd),
         e(
             "li_han_puma_curve17_computed_torque",
             LiHan,
+            Baseline,
             "Baseline: computed torque, PUMA curve (17)",
             BASELINE_CT,
             LH_PUMA_CRITERION,
@@ -305,6 +331,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "li_han_puma_curve17_fast_joint_pd_ik",
             LiHan,
+            Baseline,
             "Baseline: joint PD, PUMA curve (17) at 0.5 m/s",
             BASELINE_PD,
             LH_PUMA_CRITERION,
@@ -313,6 +340,7 @@ pub fn registry() -> Vec<Experiment> {
         e(
             "li_han_puma_curve17_fast_computed_torque",
             LiHan,
+            Baseline,
             "Baseline: computed torque, PUMA curve (17) at 0.5 m/s",
             BASELINE_CT,
             LH_PUMA_CRITERION,
