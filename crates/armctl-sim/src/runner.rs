@@ -10,10 +10,13 @@
 //! ([`StepPlan`]; `RunConfig::allow_fractional_period = false` rejects that
 //! instead). With `delay_samples = 1` the input applied over
 //! [t_k, t_{k+1}) is the one computed at t_{k−1} (zero before the first).
-//! After every plant step the state is checked for divergence.
+//! After every plant step the state is checked for divergence and, when a
+//! [`JointLimitMonitor`] is attached ([`Runner::with_joint_limits`]),
+//! against the joint limits (the start state too).
 //! Nothing on this path allocates (proven by `tests/alloc.rs`).
 
 use crate::error::{invalid, SimError};
+use crate::limits::JointLimitMonitor;
 pub use crate::log::{Layout, Log};
 use crate::plant::Plant;
 pub use crate::reference::ReferenceSource;
@@ -170,6 +173,7 @@ pub struct Runner<P, C, R> {
     row: Vec<f64>,
     q0: Vec<f64>,
     param_names: Vec<String>,
+    limits: Option<JointLimitMonitor>,
 }
 
 impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
@@ -242,6 +246,7 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
             row: vec![0.0; layout.width()],
             q0: plant.q().to_vec(),
             param_names,
+            limits: None,
             plant,
             controller,
             reference,
@@ -249,6 +254,29 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
             plan,
             samples,
         })
+    }
+
+    /// Checks the simulated joint positions against `monitor`'s limits at
+    /// the start and after every plant step (the run is not stopped: the
+    /// plant has no joint stops; read the findings from
+    /// [`Runner::joint_limits`]). Errors if the monitor watches a different
+    /// number of joints than the plant has.
+    pub fn with_joint_limits(mut self, monitor: JointLimitMonitor) -> Result<Self, SimError> {
+        let n = self.plant.dof();
+        if monitor.dof() != n {
+            return Err(SimError::DimensionMismatch {
+                what: "joint-limit monitor".into(),
+                expected: n,
+                got: monitor.dof(),
+            });
+        }
+        self.limits = Some(monitor);
+        Ok(self)
+    }
+
+    /// The joint-limit monitor, with what it saw so far (None if none attached).
+    pub fn joint_limits(&self) -> Option<&JointLimitMonitor> {
+        self.limits.as_ref()
     }
 
     /// Number of controller samples the run will log.
@@ -302,6 +330,9 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
         let dt = self.config.dt;
         let t_start = self.plant.time();
         self.held.fill(0.0);
+        if let Some(m) = self.limits.as_mut() {
+            m.observe(t_start, self.plant.q());
+        }
         let mut step_index: u64 = 0;
         for k in 0..self.samples {
             let t = t_start + k as f64 * period;
@@ -358,6 +389,9 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
                 }
                 step_index += 1;
                 self.check_state(step_index)?;
+                if let Some(m) = self.limits.as_mut() {
+                    m.observe(self.plant.time(), self.plant.q());
+                }
             }
             self.plant.sync_time(t_start + (k + 1) as f64 * period);
             if self.config.delay_samples == 1 {
