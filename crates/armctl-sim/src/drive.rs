@@ -212,7 +212,7 @@ pub mod presets {
     /// speed floor]` — gear ratio, rotor inertia (kg m²), viscous (N m s/rad)
     /// and Coulomb (N m) friction on the motor side (PUMA-like large motors
     /// for joints 1–3, small for 4–6), and the smallest speed the back-EMF
-    /// is sized for (joint 4 does not turn on the line).
+    /// is sized for (joints 5 and 6 turn slowly on the line).
     pub const STANFORD_CLASS: [[f64; 5]; 6] = [
         [100.0, 2.0e-4, 1.5e-3, 0.2, 2.0],
         [100.0, 2.0e-4, 1.5e-3, 0.2, 2.0],
@@ -224,12 +224,12 @@ pub mod presets {
 
     /// `[K_t = K_e, R, G, J_m, B_m, T_c]` per Stanford joint (SI; see [`stanford`]).
     pub const STANFORD_TABLE: [[f64; 6]; 6] = [
-        [8.189448e-3, 4.881044e-3, 100.0, 2e-4, 1.5e-3, 2e-1],
-        [3.113647e-2, 2.047165e-2, 100.0, 2e-4, 1.5e-3, 2e-1],
-        [4.889893e-2, 1.375202e-1, 100.0, 2e-4, 1.5e-3, 2e-1],
+        [8.189448e-3, 7.439530e-3, 100.0, 2e-4, 1.5e-3, 2e-1],
+        [3.460354e-2, 4.920258e-2, 100.0, 2e-4, 1.5e-3, 2e-1],
+        [7.075541e-2, 6.065128e-1, 100.0, 2e-4, 1.5e-3, 2e-1],
+        [1.877292e-2, 2.909719e-1, 50.0, 3.3e-5, 8e-5, 1e-2],
         [4.000000e-2, 2.0, 50.0, 3.3e-5, 8e-5, 1e-2],
-        [4.000000e-2, 1.523730e0, 50.0, 3.3e-5, 8e-5, 1e-2],
-        [1.961315e-2, 3.254681e-1, 50.0, 3.3e-5, 8e-5, 1e-2],
+        [4.000000e-2, 2.0, 50.0, 3.3e-5, 8e-5, 1e-2],
     ];
 
     /// A preset by name for an `n`-joint robot.
@@ -262,7 +262,7 @@ pub mod sizing {
     pub const TARGET_BACK_EMF_V: f64 = 20.0;
     const STEP: f64 = 0.0025;
     /// Largest armature resistance the sizing picks (Ω): a joint the line
-    /// barely moves (joint 4) keeps a larger margin instead of a silly R.
+    /// barely loads (joints 5, 6) keeps a larger margin instead of a silly R.
     pub const MAX_RESISTANCE: f64 = 2.0;
 
     /// The line's joint motion and rigid-body torque at every 2.5 ms step.

@@ -12,7 +12,10 @@ fn stanford_drives_cover_the_line_with_a_1_5_margin() {
         let p = sizing::peak_voltage(&demand, i, m);
         let margin = 40.0 / p.total;
         let (qd_peak, _, _) = demand.peaks(i);
-        if qd_peak > 0.1 {
+        // a joint the line barely loads gets R capped at MAX_RESISTANCE and
+        // keeps a larger margin
+        let capped = m.resistance >= sizing::MAX_RESISTANCE * (1.0 - 1e-12);
+        if qd_peak > 0.1 && !capped {
             assert!(
                 (1.45..=1.55).contains(&margin),
                 "joint {}: margin {margin:.3}",

@@ -4,10 +4,15 @@
 //! `docs/trajectory.md`.
 //!
 //! Frames:
-//! * Koivo–Guo paths are in the base frame of
-//!   `armctl_dynamics::robots::stanford()` (RTB Stanford arm: origin on the
-//!   floor under joint 1, z up, shoulder 0.412 m up); the hand point is the
-//!   wrist centre = the link-6 DH origin (d₆ = 0, the model's tip).
+//! * Koivo–Guo points are read in a frame at the shoulder of
+//!   `armctl_dynamics::robots::stanford()` (RTB Stanford arm: base origin on
+//!   the floor under joint 1, z up; the shoulder, where joint 2's axis meets
+//!   joint 1's, is [`STANFORD_SHOULDER`] = 0.412 m up), so the paths below
+//!   are those points shifted up by it, in the model's base frame. In the
+//!   base frame itself the line would retract the prismatic joint 3 to
+//!   0.176 m, below its 0.3048 m stop; from the shoulder it stays at
+//!   0.544–1.224 m. The hand point is the wrist centre = the link-6 DH
+//!   origin (d₆ = 0, the model's tip).
 //! * Li–Han 3-DOF paths are in the base frame of `li_han_3dof()`, which is
 //!   at the shoulder; its origin is the singular point.
 //! * Curve (17) is centred on the base axis at shoulder height: for the PUMA
@@ -26,11 +31,17 @@ use crate::units::{degrees, inches, inches3};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::f64::consts::{FRAC_PI_2, PI};
 
-/// Koivo–Guo trajectory 1 start P1 = (42.5, 2.4, 23.2) in, in metres.
+/// The Stanford arm's shoulder in its base frame (d₁ = 0.412 m up the base
+/// axis): the origin of the frame the Koivo–Guo points are given in.
+pub const STANFORD_SHOULDER: Vector3<f64> = Vector3::new(0.0, 0.0, 0.412);
+
+/// Koivo–Guo trajectory 1 start P1 = (42.5, 2.4, 23.2) in, in metres, in
+/// the shoulder frame (add [`STANFORD_SHOULDER`] for the base frame).
 pub fn koivo_guo_p1() -> Vector3<f64> {
     inches3(42.5, 2.4, 23.2)
 }
-/// Koivo–Guo trajectory 1 end P2 = (−12.3, −10.5, 20.0) in, in metres.
+/// Koivo–Guo trajectory 1 end P2 = (−12.3, −10.5, 20.0) in, in metres, in
+/// the shoulder frame.
 pub fn koivo_guo_p2() -> Vector3<f64> {
     inches3(-12.3, -10.5, 20.0)
 }
@@ -43,31 +54,59 @@ pub const KOIVO_GUO_HAND_ROTATION_DEG: f64 = 84.0;
 /// Koivo–Guo trajectory 2 duration (s).
 pub const KOIVO_GUO_CIRCLE_DURATION: f64 = 0.8;
 
-/// The hand orientation both Koivo–Guo paths start from: the world axes
-/// (approach axis, tool z, pointing straight up; tool x along world +x).
-/// With a vertical approach axis the wrist bend q₅ is the angle between the
-/// boom and the vertical, whatever joint 1 does, so on the Stanford arm it
-/// stays inside ±90° (|q₅| 48°–81° along the line, 62°–84° on the circle) and
-/// away from the wrist singularity q₅ = 0; pointing down would need
-/// |q₅| > 90°.
+/// The hand orientation of the Koivo–Guo circle: the world axes (approach
+/// axis, tool z, pointing straight up; tool x along world +x). With a
+/// vertical approach axis the wrist bend q₅ is the angle between the boom
+/// and the vertical, whatever joint 1 does, so on the Stanford arm it stays
+/// inside ±90° (43°–61° on the circle) and away from the wrist singularity
+/// q₅ = 0.
 pub fn koivo_guo_hand_start() -> UnitQuaternion<f64> {
     UnitQuaternion::identity()
 }
 
+/// Azimuth of the hand's approach axis at the start of the Koivo–Guo line
+/// (deg, about the vertical from world +x): horizontal, pointing
+/// forward-right.
+pub const KOIVO_GUO_LINE_APPROACH_AZIMUTH_DEG: f64 = -45.0;
+
+/// The hand orientation at the start of the Koivo–Guo line: the vertical
+/// tool frame of [`koivo_guo_hand_start`] tipped by the shortest rotation
+/// that lays its approach axis (tool z) horizontal at
+/// [`KOIVO_GUO_LINE_APPROACH_AZIMUTH_DEG`].
+///
+/// Why (the paper gives no hand orientation, only "the hand turns 84°",
+/// and its Fig. 3(b) shows joint 4 following a trajectory): with the
+/// approach axis vertical and the turn about it, the wrist roll q₄ stays at
+/// ±90° and Fig. 3(b) would show only regulation noise. Candidates were
+/// scanned (approach elevation −60°…90°, azimuth every 15°, turn about the
+/// vertical or the tool axis) keeping those with every joint ≥ 10° inside
+/// its limits, |q₅| ≥ 15° and q₄ moving ≥ 30°; the horizontal ones are the
+/// azimuths −30°, −45° and −60°, and −45° is the middle (q₄ 24°…126°,
+/// q₅ 49°…77°, q₆ 24°…95°). `docs/decisions.md`.
+pub fn koivo_guo_line_hand_start() -> UnitQuaternion<f64> {
+    let a = degrees(KOIVO_GUO_LINE_APPROACH_AZIMUTH_DEG);
+    let approach = Vector3::new(a.cos(), a.sin(), 0.0);
+    UnitQuaternion::rotation_between(&Vector3::z(), &approach).unwrap_or_else(UnitQuaternion::identity)
+}
+
 /// Koivo–Guo trajectory 1: the hand's wrist centre on a straight line from
-/// P1 to P2 in 0.6 s with a triangular speed profile peaking at 0.33 s,
-/// while the hand turns 84° about the world vertical, which is its own
-/// approach axis ([`koivo_guo_hand_start`]), clockwise seen from above
-/// (−84° about +z: the direction joint 1 swings, so the hand turns 84° and
-/// joint 6 only has to take up the 71° difference to joint 1's 155°). The
-/// rotation uses the same triangular law, so turn and travel stay in step.
-/// Peak speed 4.77 m/s (188 in/s) from the geometry; the paper's text says
-/// 98 in/s (see `docs/trajectory.md`).
+/// P1 to P2 (shoulder frame, so [`STANFORD_SHOULDER`] is added) in 0.6 s
+/// with a triangular speed profile peaking at 0.33 s, while the hand, its
+/// approach axis horizontal ([`koivo_guo_line_hand_start`]), turns 84°
+/// about the world vertical, clockwise seen from above (−84° about +z: the
+/// direction joint 1 swings 155°), ending with the approach axis at −129°
+/// azimuth. The rotation uses the same triangular law, so turn and travel
+/// stay in step. Peak speed 4.77 m/s (188 in/s) from the geometry; the
+/// paper's text says 98 in/s (see `docs/trajectory.md`).
 pub fn koivo_guo_line() -> Result<Oriented<LinePath>, TrajectoryError> {
     let law = TimeLaw::triangular(KOIVO_GUO_LINE_DURATION, KOIVO_GUO_LINE_PEAK_TIME)?;
-    let line = LinePath::new(koivo_guo_p1(), koivo_guo_p2(), law)?;
+    let line = LinePath::new(
+        koivo_guo_p1() + STANFORD_SHOULDER,
+        koivo_guo_p2() + STANFORD_SHOULDER,
+        law,
+    )?;
     let turn = OrientationPath::about_axis(
-        koivo_guo_hand_start(),
+        koivo_guo_line_hand_start(),
         Vector3::z(),
         -degrees(KOIVO_GUO_HAND_ROTATION_DEG),
         law,
@@ -81,22 +120,24 @@ pub fn koivo_guo_line_run() -> Result<Hold<Oriented<LinePath>>, TrajectoryError>
     Ok(Hold::as_long_as_move(koivo_guo_line()?))
 }
 
-/// Koivo–Guo trajectory 2: centre (−30, 8.5, 20) in, diameter 25 in, in the
-/// plane x = −30 in; starting at rest at the top (−30, 8.5, 32.5) in and
-/// turning 90° towards +y (right-handed about −x, ending at
-/// (−30, 21, 20) in) in 0.8 s with a symmetric triangular law on the
-/// angle (peak at 0.4 s; the paper gives only "from rest, 90° in 0.8 s", and
-/// the triangle is the law of its trajectory 1). The hand keeps the start
-/// orientation of [`koivo_guo_hand_start`]. Turning towards +y keeps joint
-/// 1 of the Stanford arm between 137° and 154°; towards −y it would swing
-/// past 170° and leave its ±170° range.
+/// Koivo–Guo trajectory 2 (shoulder frame, like the line): centre
+/// (−30, 8.5, 20) in, diameter 25 in, in the plane x = −30 in; starting at
+/// rest at the top (−30, 8.5, 32.5) in and turning 90° towards +y
+/// (right-handed about −x, ending at (−30, 21, 20) in) in 0.8 s with a
+/// symmetric triangular law on the angle (peak at 0.4 s; the paper gives
+/// only "from rest, 90° in 0.8 s", and the triangle is the law of its
+/// trajectory 1). The hand keeps the vertical orientation of
+/// [`koivo_guo_hand_start`] (a horizontal approach at the line's −45° has
+/// no IK path inside the limits here). Turning towards +y keeps joint 1 of
+/// the Stanford arm between 137° and 154°; towards −y it would swing past
+/// 170° and leave its ±170° range.
 pub fn koivo_guo_circle() -> Result<Oriented<CircleArc>, TrajectoryError> {
     let law = TimeLaw::triangular(KOIVO_GUO_CIRCLE_DURATION, 0.5 * KOIVO_GUO_CIRCLE_DURATION)?;
     let arc = CircleArc::with_radius(
-        inches3(-30.0, 8.5, 20.0),
+        inches3(-30.0, 8.5, 20.0) + STANFORD_SHOULDER,
         -Vector3::x(),
         inches(12.5),
-        inches3(-30.0, 8.5, 32.5),
+        inches3(-30.0, 8.5, 32.5) + STANFORD_SHOULDER,
         FRAC_PI_2,
         law,
     )?;
@@ -119,9 +160,17 @@ pub const CURVE17_PERIOD: f64 = 20.0;
 /// not start at rest (initial speed 0.183 m/s, its peak). Velocity and
 /// acceleration are the analytic derivatives.
 pub fn li_han_curve17() -> Result<ParametricCurve, TrajectoryError> {
+    li_han_curve17_turns(1.0)
+}
+
+/// Curve (17) run for `revolutions` turns (> 0; `revolutions × 20` s). The
+/// reproduction runs two: the first to catch up from rest, the second to
+/// judge.
+pub fn li_han_curve17_turns(revolutions: f64) -> Result<ParametricCurve, TrajectoryError> {
+    crate::error::positive("curve (17) revolutions", revolutions)?;
     let w = CURVE17_RATE;
     ParametricCurve::new(
-        CURVE17_PERIOD,
+        revolutions * CURVE17_PERIOD,
         move |t| {
             let (s, c) = (w * t).sin_cos();
             Vector3::new(0.5 * c, 0.5 * s, 0.3 * s)
@@ -152,9 +201,18 @@ pub const PUMA560_SHOULDER: Vector3<f64> = Vector3::new(0.0, 0.0, 0.6718);
 /// hand point is the wrist centre (the tip frame origin, d₆ = 0).
 /// `peak_speed = None` runs the curve as written.
 pub fn li_han_curve17_puma(peak_speed: Option<f64>) -> Result<ParametricCurve, TrajectoryError> {
+    li_han_curve17_puma_turns(peak_speed, 1.0)
+}
+
+/// [`li_han_curve17_puma`] for `revolutions` turns.
+pub fn li_han_curve17_puma_turns(
+    peak_speed: Option<f64>,
+    revolutions: f64,
+) -> Result<ParametricCurve, TrajectoryError> {
+    let curve = li_han_curve17_turns(revolutions)?;
     let curve = match peak_speed {
-        Some(v) => li_han_curve17_scaled(v)?,
-        None => li_han_curve17()?,
+        Some(v) => curve.with_peak_speed(v)?,
+        None => curve,
     };
     curve.with_origin(PUMA560_SHOULDER)
 }
@@ -190,23 +248,39 @@ pub fn li_han_smooth_curve(speed: f64) -> Result<CircleArc, TrajectoryError> {
 /// Hand speed of the Li–Han Fig. 3 run (m/s): 20 cm/s.
 pub const LI_HAN_FIG3_SPEED: f64 = 0.2;
 
-/// Li–Han Fig. 4: three straight lines at shoulder height (z = 0), each
-/// parallel to y from y = −0.35 to +0.35 m, at x = 0.2, 0.1 and 0 m: the
-/// closest approach to the singular origin is 0.2, 0.1 and 0 m (the last
-/// passes through it). Each is a separate run from rest, cruising at
-/// 0.2 m/s with 0.5 s blends (4.0 s). On the third line the arm can keep
-/// q₁ = −90° and swing the upper arm through the vertical (it reaches over
-/// its head for y > 0); an IK that flips q₁ by 180° instead is equally valid.
+/// Heights of the three Li–Han Fig. 4 lines above the singular origin (m),
+/// "from top to bottom".
+pub const LI_HAN_LINE_HEIGHTS: [f64; 3] = [0.2, 0.1, 0.0];
+/// Start x of every Li–Han line (m).
+pub const LI_HAN_LINE_START_X: f64 = 0.5;
+/// End x of every Li–Han line (m).
+pub const LI_HAN_LINE_END_X: f64 = -0.1;
+
+/// A Li–Han Fig. 4 line at `height` (m) above the singular origin: in the
+/// vertical plane y = 0, which contains the base axis, horizontal from
+/// x = [`LI_HAN_LINE_START_X`] to [`LI_HAN_LINE_END_X`] (0.6 m), cruising at
+/// 0.2 m/s with 0.5 s blends (3.5 s). Its closest approach to the origin is
+/// `height` (at x = 0, 0.1 m before the end). The arm's plane never has to
+/// turn, so joint 1 stays put and only the distance to the origin changes
+/// from line to line. The ends keep the elbow-up branch (upper arm above
+/// the shoulder–hand line) inside joint 2's [−45°, 225°]: a line reaching
+/// further behind the base axis at 0.1 m height needs q₂ > 225°.
+pub fn li_han_line_at(height: f64) -> Result<LinePath, TrajectoryError> {
+    LinePath::at_speed(
+        Vector3::new(LI_HAN_LINE_START_X, 0.0, height),
+        Vector3::new(LI_HAN_LINE_END_X, 0.0, height),
+        LI_HAN_FIG3_SPEED,
+        LI_HAN_BLEND_TIME,
+    )
+}
+
+/// Li–Han Fig. 4: three straight lines, each closer to the singular origin,
+/// the last through it: [`li_han_line_at`] the heights
+/// [`LI_HAN_LINE_HEIGHTS`] = 0.2, 0.1, 0 m. Same speed, length and direction;
+/// each is a separate run from rest (the reproduction holds 1 s at the end).
 pub fn li_han_lines() -> Result<[LinePath; 3], TrajectoryError> {
-    let line = |x: f64| {
-        LinePath::at_speed(
-            Vector3::new(x, -0.35, 0.0),
-            Vector3::new(x, 0.35, 0.0),
-            LI_HAN_FIG3_SPEED,
-            LI_HAN_BLEND_TIME,
-        )
-    };
-    Ok([line(0.2)?, line(0.1)?, line(0.0)?])
+    let [a, b, c] = LI_HAN_LINE_HEIGHTS;
+    Ok([li_han_line_at(a)?, li_han_line_at(b)?, li_han_line_at(c)?])
 }
 
 /// Li–Han Fig. 5, the "hard" triangle (0.5, 0, 0) → (0, 0.5, 0) →
@@ -264,11 +338,11 @@ mod tests {
         assert!((s.velocity.norm() - 2.0 * l / 0.6).abs() < 1e-9);
         assert!((crate::units::to_inches(s.velocity.norm()) - 188.0).abs() < 1.0);
         let end = line.sample(0.6).orientation.unwrap();
-        let start = koivo_guo_hand_start();
+        let start = koivo_guo_line_hand_start();
         assert!(((end * start.inverse()).angle() - degrees(84.0)).abs() < 1e-12);
         let c = koivo_guo_circle().unwrap();
         let e = c.sample(0.8).position;
-        assert!((e - inches3(-30.0, 21.0, 20.0)).norm() < 1e-12);
+        assert!((e - inches3(-30.0, 21.0, 20.0) - STANFORD_SHOULDER).norm() < 1e-12);
         assert!((li_han_curve17().unwrap().peak_speed() - 0.1 * PI * 0.34f64.sqrt()).abs() < 1e-9);
         assert!((li_han_curve17_scaled(0.5).unwrap().peak_speed() - 0.5).abs() < 1e-9);
         assert!(li_han_smooth_curve(0.2).is_ok());
@@ -277,6 +351,18 @@ mod tests {
         assert_eq!(li_han_triangle().unwrap().segment_count(), 3);
         assert!(li_han_moving_target().is_ok());
         assert_eq!(li_han_curve17_puma(None).unwrap().sample(0.0).position.z, 0.6718);
+        let two = li_han_curve17_puma_turns(Some(0.5), 2.0).unwrap();
+        assert!((two.peak_speed() - 0.5).abs() < 1e-9);
+        assert!((two.duration() - 2.0 * li_han_curve17_puma(Some(0.5)).unwrap().duration()).abs() < 1e-9);
+        assert!(li_han_curve17_turns(0.0).is_err());
+        // the line's points are the paper's, shifted from the shoulder to the base frame
+        assert!((line.sample(0.0).position - koivo_guo_p1() - STANFORD_SHOULDER).norm() < 1e-15);
+        let approach = line.sample(0.0).orientation.unwrap() * Vector3::z();
+        assert!(approach.z.abs() < 1e-12 && (approach.y.atan2(approach.x) + degrees(45.0)).abs() < 1e-12);
+        for (l, h) in li_han_lines().unwrap().iter().zip(LI_HAN_LINE_HEIGHTS) {
+            assert_eq!(l.start().z, h);
+            assert!((l.length() - 0.6).abs() < 1e-12);
+        }
     }
 }
 
@@ -284,19 +370,16 @@ mod tests {
 /// Each lies close to the solution at its path's start; the conversion
 /// tests check the branch stays continuous from there.
 pub mod seeds {
-    /// Stanford arm at the start of [`super::koivo_guo_line`]: front
-    /// shoulder (q₁ ≈ −4°, q₂ ≈ 81°, boom 1.087 m), wrist q₄ = 90°,
-    /// q₅ ≈ −81°.
-    pub const KOIVO_GUO_LINE: [f64; 6] = [-0.07, 1.48, 1.08, std::f64::consts::FRAC_PI_2, 1.4, 0.0];
+    /// Stanford arm near the start of [`super::koivo_guo_line`] (q₁ ≈ −4°).
+    pub const KOIVO_GUO_LINE: [f64; 6] = [-0.07, 1.0, 1.2, 0.0, 1.0, 0.0];
     /// Stanford arm at the start of [`super::koivo_guo_circle`] (q₁ ≈ 154°).
     pub const KOIVO_GUO_CIRCLE: [f64; 6] = [2.8, 1.2, 1.0, 0.0, 1.0, 0.0];
-    /// Li–Han 3-DOF arm, front elbow-up branch at the start (y = −0.35) of
-    /// each of [`super::li_han_lines`].
-    pub const LI_HAN_LINES: [[f64; 3]; 3] = [
-        [-1.05, 1.08, 2.55],
-        [-1.29, 1.13, 2.47],
-        [-std::f64::consts::FRAC_PI_2, 1.15, 2.42],
-    ];
+    /// Li–Han 3-DOF arm, elbow-up branch (upper arm above the shoulder–hand
+    /// line, q₁ = 0) near the start (x = 0.5 m) of any of
+    /// [`super::li_han_line_at`].
+    pub const LI_HAN_LINE_ELBOW_UP: [f64; 3] = [0.0, 1.6, 1.6];
+    /// [`LI_HAN_LINE_ELBOW_UP`] for each of [`super::li_han_lines`].
+    pub const LI_HAN_LINES: [[f64; 3]; 3] = [LI_HAN_LINE_ELBOW_UP; 3];
     /// Li–Han 3-DOF arm near the start of [`super::li_han_smooth_curve`] and
     /// [`super::li_han_triangle`].
     pub const LI_HAN: [f64; 3] = [0.0, 0.5, -1.0];

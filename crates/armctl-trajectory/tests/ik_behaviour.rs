@@ -163,12 +163,14 @@ fn limits_enforced_and_deterministic() {
         e.closest[2]
     );
     assert!(e.position_residual > 0.1);
-    // The same path converted with limits enforced leaves a path error but
-    // stays inside; with limits reported it follows the path exactly.
-    let line = paper::koivo_guo_line().unwrap();
+    // The paper's line read in the base frame (not the shoulder frame the
+    // reproduction uses) retracts the boom to 0.176 m: converted with limits
+    // enforced it leaves a path error but stays inside.
+    let law = armctl_trajectory::TimeLaw::triangular(0.6, 0.33).unwrap();
+    let line = armctl_trajectory::LinePath::new(paper::koivo_guo_p1(), paper::koivo_guo_p2(), law).unwrap();
     let mut opts = ConversionOptions::new(0.005);
     opts.limits = LimitPolicy::Enforce;
-    opts.orientation = OrientationMode::FollowPath;
+    opts.orientation = OrientationMode::PositionOnly;
     let out = cartesian_to_joint(&model, model.tip(), &line, &paper::seeds::KOIVO_GUO_LINE, &opts).unwrap();
     assert!(out.report.limit_violations.is_empty());
     assert!(!out.report.ik_failures.is_empty() && out.report.max_position_residual > 0.05);

@@ -95,21 +95,28 @@ fn koivo_guo_line_on_stanford() {
     // (the quintic Hermite interpolant is O(T² Δa) off where the triangular
     // profile's acceleration jumps at the peak)
     assert_tracks(&model, &out, &path, 1e-5);
-    // papers.md geometry check: joint 1 swings about 155°, peak ≈ 24 rad/s,
-    // the boom retracts to ≈ 0.18 m, below its 0.3048 m limit.
+    // Geometry (docs/papers.md, "Geometry check"): the line passes close to
+    // the base axis, so joint 1 swings about 155° at up to ≈ 24 rad/s. With
+    // the points in the shoulder frame the boom stays 0.544–1.224 m (in the
+    // base frame it would retract to 0.176 m, below its 0.3048 m stop).
     let (lo, hi) = r.joint_ranges[0];
     let swing = to_degrees(hi - lo);
     assert!((150.0..160.0).contains(&swing), "joint 1 swing {swing}°");
     assert!((20.0..28.0).contains(&r.max_joint_speed[0]));
-    assert!((0.17..0.19).contains(&r.joint_ranges[2].0));
-    assert_eq!(r.limit_violations.len(), 1, "{:?}", r.limit_violations);
-    let v = &r.limit_violations[0];
-    assert_eq!(v.joint, 2);
-    assert!((v.lower - 0.3048).abs() < 1e-12 && v.worst_value < 0.19);
-    assert!(r.ensure_clean().is_err());
-    // the wrist stays clear of its singularity q5 = 0.
+    let (b_lo, b_hi) = r.joint_ranges[2];
+    assert!(b_lo > 0.54 && b_hi < 1.23, "boom [{b_lo}, {b_hi}] m");
+    assert!(r.limit_violations.is_empty(), "{:?}", r.limit_violations);
+    assert!(r.ensure_clean().is_ok());
+    // With the approach axis horizontal the wrist roll q4 follows a real
+    // trajectory (the paper's Fig. 3(b)), about 100°, and the wrist bend q5
+    // stays clear of its singularity q5 = 0.
+    let (q4lo, q4hi) = r.joint_ranges[3];
+    assert!(to_degrees(q4hi - q4lo) > 90.0, "q4 in [{q4lo}, {q4hi}]");
     let (q5lo, q5hi) = r.joint_ranges[4];
-    assert!(q5hi < -0.8 && q5lo > -1.5, "q5 in [{q5lo}, {q5hi}]");
+    assert!(
+        q5lo.abs().min(q5hi.abs()) > 0.8 && q5lo * q5hi > 0.0,
+        "q5 in [{q5lo}, {q5hi}]"
+    );
 }
 
 #[test]
@@ -164,13 +171,28 @@ fn li_han_paths_on_the_3dof_arm() {
         assert!(out.report.ik_failures.is_empty(), "line {}", i + 1);
         assert!(out.report.limit_violations.is_empty(), "line {}", i + 1);
         assert_continuous("line", &out, |_| false);
-        min_sv.push(out.report.min_singular_value);
+        // every line crosses the base axis (x = 0) in the plane y = 0, where
+        // joint 1 cannot move the hand: the smallest singular value is 0
+        // there on all three, harmlessly (no motion out of the plane is
+        // needed). The second one is the in-plane arm's.
+        let (t, second) = out
+            .times
+            .iter()
+            .zip(&out.report.singular_values)
+            .map(|(t, s)| (*t, s[1]))
+            .fold((0.0, f64::INFINITY), |a, b| if b.1 < a.1 { b } else { a });
+        assert!(out.report.min_singular_value.0 < 1e-9, "line {}", i + 1);
+        min_sv.push((second, t));
     }
-    // each line closer to the singular origin: the smallest singular value
-    // falls line by line and reaches zero on the third, at its midpoint.
-    assert!(min_sv[0].0 > min_sv[1].0 && min_sv[1].0 > min_sv[2].0);
+    // each line closer to the singular origin: the in-plane singular value
+    // falls line by line and reaches zero on the third where it crosses the
+    // origin (x = 0, 0.5 m along: 0.5 s blend + 0.45 m at 0.2 m/s = 2.75 s).
     assert!(
-        min_sv[2].0 < 1e-6 && (min_sv[2].1 - 2.0).abs() < 0.01,
+        min_sv[0].0 > min_sv[1].0 && min_sv[1].0 > min_sv[2].0,
+        "{min_sv:?}"
+    );
+    assert!(
+        min_sv[2].0 < 1e-6 && (min_sv[2].1 - 2.75).abs() < 0.01,
         "{min_sv:?}"
     );
 }
@@ -258,7 +280,7 @@ fn singular_values_along_the_joint_path_match_the_report() {
         }
     }
     let (min, at) = profile.minimum();
-    assert!(min < 1e-6 && (at - 2.0).abs() < 0.011);
+    assert!(min < 1e-6 && (at - 2.75).abs() < 0.011);
     // and the tabulated joint path is the spline at the clock's times.
     let table = out.trajectory.tabulate(0.01).unwrap();
     assert_eq!(table.samples.len(), out.samples.len());
