@@ -32,6 +32,39 @@ pub const SERVO_OMEGA: f64 = 20.0;
 /// Damping ratio of the baseline servos.
 pub const SERVO_ZETA: f64 = 1.0;
 
+/// A run's start configuration, at rest at `point` (m, base frame): position
+/// IK with `armctl_trajectory::IkSolver` from `seed` (which picks the
+/// branch), limits enforced, no global restarts (a restart could jump to
+/// another branch). Errors if it does not converge or lands outside the
+/// limits. The reproduce scenario files hold these as `initial.q`.
+pub fn start_configuration(
+    model: &Model,
+    point: nalgebra::Vector3<f64>,
+    seed: &[f64],
+) -> Result<Vec<f64>, String> {
+    use armctl_trajectory::{IkOptions, IkSolver, IkTarget};
+    let options = IkOptions {
+        restarts: 0,
+        ..IkOptions::default()
+    };
+    let mut solver = IkSolver::for_tip(model, options).map_err(|e| e.to_string())?;
+    solver
+        .solve(model, &IkTarget::Position(point), seed)
+        .map_err(|e| format!("start configuration at {point:?} from seed {seed:?}: {e}"))?;
+    let q: Vec<f64> = solver.solution().iter().copied().collect();
+    for (i, (x, j)) in q.iter().zip(model.joints()).enumerate() {
+        if *x < j.limits.lower || *x > j.limits.upper {
+            return Err(format!(
+                "start configuration at {point:?}: joint {} at {x} is outside [{}, {}]",
+                i + 1,
+                j.limits.lower,
+                j.limits.upper
+            ));
+        }
+    }
+    Ok(q)
+}
+
 /// Diagonal of M(q) plus `armature`, and diag(JᵀJ) of the tip position Jacobian.
 pub fn diagonals(model: &Model, q: &[f64], armature: &[f64]) -> Result<(Vec<f64>, Vec<f64>), String> {
     let mut data = model.data();
@@ -43,6 +76,66 @@ pub fn diagonals(model: &Model, q: &[f64], armature: &[f64]) -> Result<(Vec<f64>
         .collect();
     let jtj = (0..n).map(|i| j.column(i).norm_squared()).collect();
     Ok((mii, jtj))
+}
+
+/// The damping ratio of the Li–Han *balanced damping* rule: the ζ ∈ (0, ½]
+/// that solves `2 ζ = exp(−ζ ω t_s)` for a joint of natural frequency `ω`
+/// (rad/s) judged after a settling window `t_s` (s).
+///
+/// Why: on a moving target law (14) settles onto a lag of about
+/// `2 ζ v / ω` (damping costs accuracy in proportion), while the start-up
+/// oscillation, of size ≈ `v / ω`, decays as `exp(−ζ ω t)`. This ζ makes the
+/// two equal at `t_s`: the lightest damping whose start-up oscillation has
+/// shrunk to the damping lag by the time the error is judged. It depends on
+/// `ω t_s` only (not on the speed). Bisection, 200 halvings.
+pub fn balanced_damping_ratio(omega: f64, settling_s: f64) -> Result<f64, String> {
+    let wt = omega * settling_s;
+    if !(wt.is_finite() && wt > 0.0) {
+        return Err(format!(
+            "balanced damping needs ω t_s > 0 and finite (ω = {omega} rad/s, t_s = {settling_s} s)"
+        ));
+    }
+    // f(ζ) = 2ζ − exp(−ζ ω t_s) rises from −1 at 0 to 1 − exp(−ω t_s / 2) > 0 at ½.
+    let (mut lo, mut hi) = (0.0f64, 0.5f64);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if 2.0 * mid > (-mid * wt).exp() {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(0.5 * (lo + hi))
+}
+
+/// Li–Han joint damping by the balanced rule ([`balanced_damping_ratio`]):
+/// each joint the Cartesian spring reaches (`(JᵀJ)_ii > 1e-6`) gets
+/// `K_d,i = 2 ζ_i √(K_ii M_ii)` with `K_ii = β (JᵀJ)_ii`,
+/// `ω_i = √(K_ii / M_ii)` and ζ_i from `ω_i t_s`; a joint it does not reach
+/// gets `M_ii / 0.1 s`. Evaluated at `q` (the run's start configuration),
+/// `M_ii` plus `armature`. Returns `(K_d, ζ)`, ζ NaN for unsprung joints.
+pub fn li_han_damping_balanced(
+    model: &Model,
+    q: &[f64],
+    armature: &[f64],
+    beta: f64,
+    settling_s: f64,
+) -> Result<(Vec<f64>, Vec<f64>), String> {
+    let (mii, jtj) = diagonals(model, q, armature)?;
+    let mut kd = Vec::with_capacity(mii.len());
+    let mut zeta = Vec::with_capacity(mii.len());
+    for (&m, &s) in mii.iter().zip(&jtj) {
+        if s > 1e-6 {
+            let k = beta * s;
+            let z = balanced_damping_ratio((k / m).sqrt(), settling_s)?;
+            kd.push(2.0 * z * (k * m).sqrt());
+            zeta.push(z);
+        } else {
+            kd.push(m / UNSPRUNG_TIME_CONSTANT);
+            zeta.push(f64::NAN);
+        }
+    }
+    Ok((kd, zeta))
 }
 
 /// Li–Han joint damping by the rule above.
@@ -161,4 +254,38 @@ pub fn format3(x: f64) -> String {
     }
     let digits = (2 - x.abs().log10().floor() as i32).max(1) as usize;
     format!("{x:.digits$}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn balanced_ratio_solves_its_equation() {
+        for wt in [0.5, 4.94, 43.8, 400.0] {
+            let z = balanced_damping_ratio(wt, 1.0).unwrap();
+            assert!(z > 0.0 && z <= 0.5);
+            assert!((2.0 * z - (-z * wt).exp()).abs() < 1e-12, "ω t_s = {wt}: ζ = {z}");
+        }
+        // a longer window allows lighter damping
+        assert!(balanced_damping_ratio(20.0, 5.0).unwrap() < balanced_damping_ratio(20.0, 2.0).unwrap());
+        assert!(balanced_damping_ratio(0.0, 1.0).is_err());
+        assert!(balanced_damping_ratio(f64::NAN, 1.0).is_err());
+    }
+
+    #[test]
+    fn balanced_damping_on_the_puma_wrist_is_a_time_constant() {
+        // Hand = wrist centre: the wrist joints are unsprung.
+        let puma = armctl_dynamics::robots::puma560();
+        let q = [0.3, 0.9, -3.5, 0.0, 0.5, 0.0];
+        let (kd, zeta) = li_han_damping_balanced(&puma, &q, &[], 4586.0, 2.0).unwrap();
+        let (mii, _) = diagonals(&puma, &q, &[]).unwrap();
+        for i in 3..6 {
+            assert!(zeta[i].is_nan());
+            assert!((kd[i] - mii[i] / UNSPRUNG_TIME_CONSTANT).abs() < 1e-15);
+        }
+        for (i, z) in zeta.iter().take(3).enumerate() {
+            assert!(*z > 0.0 && *z < 0.1, "joint {}: ζ = {z}", i + 1);
+        }
+    }
 }
