@@ -5,8 +5,8 @@
 
 use armctl_control::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
 use armctl_dynamics::robots;
-use armctl_sim::reference::JointSetpoint;
 use armctl_sim::{JointLimitMonitor, Plant, RigidBodyPlant, RunConfig, Runner, TrajectoryReference};
+use armctl_trajectory::JointSetpoint;
 
 /// Constant torque on joint 1, nothing elsewhere.
 struct Push(f64);
@@ -47,7 +47,7 @@ fn the_monitor_reports_what_the_log_shows() {
     plant
         .set_state(0.0, &[2.5, 0.3, -0.5, 0.0, 0.4, 0.0], &[0.0; 6])
         .unwrap();
-    let reference = TrajectoryReference::joint(JointSetpoint { q: vec![0.0; 6] });
+    let reference = TrajectoryReference::joint(JointSetpoint::new(vec![0.0; 6]).unwrap());
     let mut runner = Runner::new(plant, Push(20.0), reference, RunConfig::new(0.0025, 1.5))
         .unwrap()
         .with_joint_limits(monitor)
@@ -87,7 +87,7 @@ fn the_monitor_reports_what_the_log_shows() {
 #[test]
 fn a_monitor_for_another_robot_is_rejected() {
     let plant = RigidBodyPlant::torque_driven(robots::puma560()).unwrap();
-    let reference = TrajectoryReference::joint(JointSetpoint { q: vec![0.0; 6] });
+    let reference = TrajectoryReference::joint(JointSetpoint::new(vec![0.0; 6]).unwrap());
     let runner = Runner::new(plant, Push(0.0), reference, RunConfig::new(0.0025, 0.1)).unwrap();
     let three = JointLimitMonitor::for_model(&robots::li_han_3dof());
     assert!(runner.with_joint_limits(three).is_err());
