@@ -26,7 +26,7 @@ const PLANTS: &[(&str, &str)] = &[
 
 /// (kind, output is voltage, its settings in `[controller]` with `{W}` = the
 /// wrist-gain scale: the bare PUMA wrist inertias are tiny (down to ~4e-5
-/// kg m², papers.md), so joint-space gains there are 1000× smaller without
+/// kg m², docs/papers.md "Practical notes"), so joint-space gains there are 1000× smaller without
 /// the reflected rotor inertia)
 const CONTROLLERS: &[(&str, bool, &str)] = &[
     ("koivo_guo_siso", true, "[controller.stc]\npreset = \"guarded\""),

@@ -237,7 +237,8 @@ proptest! {
         let model = model_of(&case);
         let n = model.nv();
         // K_d per joint = (rate in 1/s) × M_jj(q0): well-conditioned on the
-        // PUMA wrist whose inertias are ~1e-4 kg m² (papers.md note).
+        // PUMA wrist whose inertias are down to ~4e-5 kg m² (docs/papers.md,
+        // "Practical notes").
         let mdiag = mass_diagonal(&model, &case.q0);
         let kd: Vec<f64> = (0..n).map(|j| case.damping_ratio[j] * mdiag[j]).collect();
         let gain = if case.nonlinear { LiHanGain::PAPER_NONLINEAR } else { LiHanGain::Constant(case.beta) };

@@ -88,7 +88,7 @@ pub struct LiHanConfig {
     /// β for the orientation error (used with [`TaskSpace::Pose`]).
     pub orientation_gain: LiHanGain,
     /// K_d, one entry per joint (N m s/rad), ≥ 0. Per joint because the
-    /// PUMA wrist inertias are tiny (papers.md practical note).
+    /// PUMA wrist inertias are tiny (docs/papers.md, "Practical notes").
     pub joint_damping: Vec<f64>,
     /// NOT in the paper: extra task-space damping −K_x Jᵀ (J q̇ − Ẋ_d) for
     /// tracking. 0 (default) keeps the pure law (14).
@@ -339,7 +339,7 @@ mod tests {
                 "r = {r}"
             );
         }
-        // The closed form in papers.md.
+        // The closed form of docs/papers.md, "The nonlinear gain (18)".
         let r: f64 = 0.42;
         let closed = 150.0 * r * r + 300.0 * r - 21.0 * (1.0 + r / 0.07).ln();
         assert!((g.potential(r) - closed).abs() < 1e-12);

@@ -8,7 +8,7 @@
 //! 2. update the estimator with φ(k−1) = [v(k−2), u(k−1), u(k−2), 1] and
 //!    target v(k) (skipped on the first two samples: no history yet);
 //! 3. velocity reference with position correction
-//!    v*(k+1) = v_d(k+1) + c [y_d(k−1) − y(k−1)] / T (papers.md *use*
+//!    v*(k+1) = v_d(k+1) + c [y_d(k−1) − y(k−1)] / T (docs/papers.md *use*
 //!    reading; v_d(k+1) ≈ q̇_d(k) + T q̈_d(k), exact for piecewise-constant
 //!    acceleration such as the triangle profile), or the literal
 //!    v*(k+1) = v_d(k) + c [...] / T ([`VelocityReference::Literal`]);
@@ -20,8 +20,8 @@
 //! With the paper's θ̂(0) = [1, 0, 0, 0] and ε = b̂⁰², (24) is 0/0 on the
 //! first step. Decision (docs/control.md): [`DegeneratePolicy::Error`]
 //! (default of [`SisoStcConfig::paper_literal`]) returns
-//! [`ControlError::DegenerateLaw`] — the literal scheme *stops*, as the
-//! prototype in papers.md does; [`DegeneratePolicy::ZeroCommand`] outputs
+//! [`ControlError::DegenerateLaw`] — the literal scheme *stops*, as
+//! docs/papers.md ("Hazards") predicts; [`DegeneratePolicy::ZeroCommand`] outputs
 //! u = 0 for that joint and that sample and carries on (the count is in
 //! [`SisoStc::degenerate_steps`]). Never NaN.
 
@@ -58,7 +58,7 @@ pub enum EpsilonPolicy {
     serde(rename_all = "snake_case")
 )]
 pub enum VelocityReference {
-    /// v*(k+1) = v_d(k+1) + c [y_d(k−1) − y(k−1)]/T (papers.md *use*).
+    /// v*(k+1) = v_d(k+1) + c [y_d(k−1) − y(k−1)]/T (docs/papers.md *use*).
     Nominal,
     /// v*(k+1) = v_d(k) + c [y_d(k−1) − y(k−1)]/T (the paper as printed).
     Literal,
@@ -147,7 +147,7 @@ impl SisoStcConfig {
     /// Koivo–Guo Example 1 exactly: θ̂(0) = [1, 0, 0, 0], P(0) = 10⁴ I,
     /// μ = 0.95, ε = b̂⁰(k−1)², c = 0.5, |u| ≤ 40 V, no guards, no floor,
     /// the computed (unsaturated) u in the regressor; 0/0 is an error. The
-    /// velocity reference keeps the papers.md *use* reading; set
+    /// velocity reference keeps the docs/papers.md *use* reading; set
     /// `velocity_reference` to [`VelocityReference::Literal`] for the
     /// printed one.
     pub fn paper_literal(period: f64, n: usize) -> Self {

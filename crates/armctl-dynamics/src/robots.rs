@@ -414,7 +414,7 @@ pub const LI_HAN_WRIST_MASS: f64 = 0.82 + 0.34 + 0.09;
 /// Upper-arm and forearm length of [`li_han_3dof`]: the PUMA's a₂ = d₄ (m).
 pub const LI_HAN_LINK_LENGTH: f64 = 0.4318;
 
-/// Li–Han 3-DOF arm DH table (papers.md, paper 2 "Simulations"): PUMA 560
+/// Li–Han 3-DOF arm DH table (docs/papers.md, "The simulations", *use*): PUMA 560
 /// joints 1–3 with the offsets a₃ and d₃ removed, so the upper arm and the
 /// forearm both measure a₂ = d₄ = 0.4318 m; base frame at the shoulder (no
 /// pedestal, d₁ = 0); the hand is the forearm end (the PUMA wrist centre).

@@ -39,7 +39,7 @@ fn main() -> Result<(), armctl_estimation::EstimationError> {
     let mut ud = FixedUdRls::<4>::from_array(MU, THETA0, P0, Guards::default())?;
     let mut directional = FixedUdRls::<4>::from_array(MU, THETA0, P0, Guards::directional())?;
     let mut literal = FixedRls::<4>::from_array(MU, THETA0, P0, Guards::none())?;
-    // The STC needs b̂⁰ away from zero with its known sign (papers.md hazards).
+    // The STC needs b̂⁰ away from zero with its known sign (docs/papers.md, "Hazards").
     guarded.set_bound(1, ParamBound::at_least(0.05))?;
     ud.set_bound(1, ParamBound::at_least(0.05))?;
     directional.set_bound(1, ParamBound::at_least(0.05))?;
