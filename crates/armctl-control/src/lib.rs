@@ -8,6 +8,8 @@
 //! - Baselines: [`JointPd`] (PD, PD + gravity), [`ComputedTorque`],
 //!   [`ResolvedRate`] (RMRC with damped least squares),
 //!   [`OperationalSpace`] (Khatib).
+//! - [`ResetSchedule`]: resets a controller at given times (an adaptive
+//!   controller's memory-free twin).
 //! - [`MotorParameters`], [`MotorPreset`], [`TorqueToVoltage`] and
 //!   [`VoltageToTorque`]: the DC-drive model shared with the plant, its
 //!   presets, and the two adapters between torque and voltage commands.
@@ -47,6 +49,7 @@ pub mod cartesian;
 pub mod interface;
 pub mod li_han;
 pub mod motor;
+pub mod reset;
 pub mod stc;
 mod util;
 
@@ -57,6 +60,7 @@ pub use cartesian::TaskSpace;
 pub use interface::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
 pub use li_han::{lyapunov, GravityCompensation, LiHanConfig, LiHanController, LiHanGain, Lyapunov};
 pub use motor::{InverseMotorTerms, MotorParameters, MotorPreset, TorqueToVoltage, VoltageToTorque};
+pub use reset::ResetSchedule;
 pub use stc::{
     koivo_guo_law, BlockStc, BlockStcConfig, BlockWeight, DegeneratePolicy, EpsilonPolicy, GainFloor,
     SisoStc, SisoStcConfig, VelocityReference,
