@@ -156,6 +156,34 @@ pub fn hand_top_view(title: &str, log: &Log) -> Figure {
         .size(700, 600)
 }
 
+/// Hand paths in space, actual (solid) over reference (dashed), one colour
+/// per run: seen from above (y against x) and from the side (z against x).
+/// The papers' path figures ("unit: m") are of this kind.
+pub fn hand_views(title: &str, runs: &[(String, &Log)]) -> Figure {
+    let mut top = Panel::new("y (m)").title("top view");
+    let mut side = Panel::new("z (m)").title("side view");
+    for (i, (name, log)) in runs.iter().enumerate() {
+        let color = armctl_plot::PALETTE[i % armctl_plot::PALETTE.len()];
+        let ((x, x_ref), (y, y_ref), (z, z_ref)) = (hand(log, 0), hand(log, 1), hand(log, 2));
+        let (actual, reference) = if runs.len() == 1 {
+            ("actual".to_string(), "reference".to_string())
+        } else {
+            (format!("{name}: actual"), format!("{name}: reference"))
+        };
+        top = top
+            .series(Series::new(actual.clone(), x.clone(), y).color(color))
+            .series(
+                Series::new(reference.clone(), x_ref.clone(), y_ref)
+                    .dashed()
+                    .color(color),
+            );
+        side = side
+            .series(Series::new(actual, x, z).color(color))
+            .series(Series::new(reference, x_ref, z_ref).dashed().color(color));
+    }
+    Figure::new(title, "x (m)").panel(top).panel(side).size(800, 1000)
+}
+
 /// Commands before (dashed) and after (solid) saturation, one panel per joint.
 pub fn commands(title: &str, log: &Log) -> Figure {
     let (l, t) = (log.layout, times(log));

@@ -59,8 +59,14 @@ pub struct Summary {
     pub status: RunStatus,
     /// The error of a failed run, down to its lowest cause (time step and joint named).
     pub error: Option<String>,
-    /// Non-fatal findings (e.g. references outside joint limits).
+    /// Non-fatal findings: references outside joint limits, and every joint
+    /// the *simulated* arm took outside its limits (the plant has no stops).
     pub warnings: Vec<String>,
+    /// How far the simulated state went beyond a joint limit, the largest
+    /// over joints and plant steps (rad or m; 0 when it stayed inside).
+    pub max_joint_limit_violation: f64,
+    /// The same per joint (rad or m; 0 for a joint that stayed inside).
+    pub joint_limit_violation_per_joint: Vec<f64>,
     /// Robot model name.
     pub robot: String,
     /// Controller name.
@@ -255,11 +261,24 @@ fn summarise(built: &Built, log: &Log, error: Option<&SimError>) -> Summary {
             .map(|(i, n)| (n.to_string(), last[log.layout.params() + i]))
             .collect()
     };
+    let excursions = built
+        .runner
+        .joint_limits()
+        .map(|m| m.excursions())
+        .unwrap_or_default();
+    let mut warnings = built.warnings.clone();
+    warnings.extend(excursions.iter().map(|e| format!("simulated state: {e}")));
+    let mut per_joint = vec![0.0; log.layout.n];
+    for e in &excursions {
+        per_joint[e.joint] = e.worst_violation;
+    }
     Summary {
         name: built.name.clone(),
         status,
         error: error.map(|e| error_chain(e)),
-        warnings: built.warnings.clone(),
+        warnings,
+        max_joint_limit_violation: per_joint.iter().copied().fold(0.0, f64::max),
+        joint_limit_violation_per_joint: per_joint,
         robot: built.true_model.name().to_string(),
         controller: log.controller.clone(),
         period_s: log.period,

@@ -380,9 +380,12 @@ pub mod seeds {
     pub const LI_HAN_LINE_ELBOW_UP: [f64; 3] = [0.0, 1.6, 1.6];
     /// [`LI_HAN_LINE_ELBOW_UP`] for each of [`super::li_han_lines`].
     pub const LI_HAN_LINES: [[f64; 3]; 3] = [LI_HAN_LINE_ELBOW_UP; 3];
-    /// Li–Han 3-DOF arm near the start of [`super::li_han_smooth_curve`] and
-    /// [`super::li_han_triangle`].
+    /// Li–Han 3-DOF arm near the start of [`super::li_han_smooth_curve`].
     pub const LI_HAN: [f64; 3] = [0.0, 0.5, -1.0];
+    /// Li–Han 3-DOF arm near the start (0.5, 0, 0) m of
+    /// [`super::li_han_triangle`], elbow up (q₂ ≈ 55°; the elbow-down twin
+    /// q₂ ≈ −55° is below joint 2's −45° limit).
+    pub const LI_HAN_TRIANGLE: [f64; 3] = [0.0, 0.95, 2.8];
     /// Li–Han 3-DOF arm near the start of [`super::li_han_moving_target`].
     pub const LI_HAN_MOVING_TARGET: [f64; 3] = [-0.5, 0.3, -1.0];
     /// PUMA 560 near the start of curve (17) (left arm, elbow up, wrist

@@ -73,6 +73,30 @@ pub(crate) fn build(
     adapt(inner, &c.adapter, plant, model.nv())
 }
 
+/// Wraps the controller in a [`ctl::ResetSchedule`] at the starts of the
+/// repeats after the first, when `controller.reset_at_repeats` asks for it.
+pub(crate) fn reset_at_repeats(
+    controller: BoxedController,
+    on: bool,
+    repeats: &[super::Part],
+) -> Result<BoxedController, ScenarioError> {
+    if !on {
+        return Ok(controller);
+    }
+    if repeats.len() < 2 {
+        return Err(ScenarioError::invalid(
+            "controller.reset_at_repeats",
+            Problem::NotApplicable {
+                to: "a reference without repeats (`reference.repeats` ≤ 1)".into(),
+            },
+        ));
+    }
+    let times = repeats.iter().skip(1).map(|p| p.t0).collect();
+    Ok(Box::new(
+        ctl::ResetSchedule::new(controller, times).map_err(at("controller.reset_at_repeats"))?,
+    ))
+}
+
 fn adapt(
     inner: BoxedController,
     adapter: &AdapterSpec,

@@ -150,13 +150,19 @@ impl Builder {
         };
         let controller = controller::build(self, c, ctl_model, &plant)?;
         let refs = reference::build(&sc.reference, &sc.initial, &nominal, &controller, c.period_s)?;
+        let controller = controller::reset_at_repeats(controller, c.reset_at_repeats, &refs.repeats)?;
         plant
             .plant
             .set_state(0.0, &refs.q0, &refs.qd0)
             .map_err(at("initial"))?;
         let config = run_config(sc, sc.plant.dt_s, refs.duration)?;
         check_metrics(&sc.metrics)?;
-        let runner = Runner::new(plant.plant, controller, refs.reference, config).map_err(runner_error)?;
+        // the simulated state is checked against the joint limits on every
+        // plant step (the plant has no stops; excursions are reported)
+        let limits = armctl_sim::JointLimitMonitor::for_model(&truth);
+        let runner = Runner::new(plant.plant, controller, refs.reference, config)
+            .and_then(|r| r.with_joint_limits(limits))
+            .map_err(runner_error)?;
         Ok(Built {
             name,
             runner,

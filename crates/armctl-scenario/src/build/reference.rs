@@ -213,8 +213,12 @@ fn hand_move(path: &PathSpec) -> Result<Option<(SharedPath, Vec<Part>)>, Scenari
     Ok(Some(match path {
         PathSpec::KoivoGuoLine {} => one(Arc::new(traj::paper::koivo_guo_line().map_err(&e)?)),
         PathSpec::KoivoGuoCircle {} => one(Arc::new(traj::paper::koivo_guo_circle().map_err(&e)?)),
-        PathSpec::LiHanCurve17 { origin_m } => {
-            let c = traj::paper::li_han_curve17().map_err(&e)?;
+        PathSpec::LiHanCurve17 {
+            origin_m,
+            revolutions,
+        } => {
+            let c = traj::paper::li_han_curve17_turns(revolutions.unwrap_or(1.0))
+                .map_err(at("reference.revolutions"))?;
             let c = match origin_m {
                 Some(o) => c.with_origin(Vector3::from(*o)).map_err(&e)?,
                 None => c,

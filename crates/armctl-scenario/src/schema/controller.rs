@@ -21,6 +21,10 @@ pub struct ControllerSpec {
     pub adapter: AdapterSpec,
     /// The model a model-based controller uses.
     pub model: ModelChoice,
+    /// Reset the controller to its initial state at the start of every
+    /// repeat after the first (`reference.repeats > 1`): the memory-free
+    /// twin of a repeated run.
+    pub reset_at_repeats: bool,
     /// The `kind` as written in the file.
     pub kind: String,
     /// The controller and its settings.
@@ -42,11 +46,20 @@ pub struct ControllerShared {
     /// Default `"nominal"`.
     #[serde(default)]
     pub model: ModelChoice,
+    /// Default false.
+    #[serde(default)]
+    pub reset_at_repeats: bool,
 }
 
 impl TaggedTable for ControllerSpec {
     const TABLE: &'static str = "controller";
-    const SHARED_KEYS: &'static [&'static str] = &["period_s", "delay_samples", "adapter", "model"];
+    const SHARED_KEYS: &'static [&'static str] = &[
+        "period_s",
+        "delay_samples",
+        "adapter",
+        "model",
+        "reset_at_repeats",
+    ];
     const OPEN: bool = true;
     type Shared = ControllerShared;
     type Variant = BuiltinController;
@@ -57,6 +70,7 @@ impl TaggedTable for ControllerSpec {
             delay_samples: s.delay_samples,
             adapter: s.adapter,
             model: s.model,
+            reset_at_repeats: s.reset_at_repeats,
             law: match kind {
                 Kind::Builtin(b) => ControllerLaw::Builtin(b),
                 Kind::Custom { kind, settings } => ControllerLaw::Custom(CustomSettings { kind, settings }),

@@ -139,9 +139,14 @@ pub enum PathSpec {
     /// Li–Han curve (17).
     LiHanCurve17 {
         /// Origin of the curve's frame in the base frame (m). Default: the
-        /// base origin (papers.md); the PUMA 560 runs put it at the shoulder.
+        /// base origin; the PUMA 560 runs put it at the shoulder
+        /// (docs/papers.md, "Practical notes": the curve is centred on the
+        /// base axis at shoulder height).
         #[serde(default)]
         origin_m: Option<[f64; 3]>,
+        /// Revolutions (> 0, 20 s each as written). Default 1.
+        #[serde(default)]
+        revolutions: Option<f64>,
     },
     /// The Li–Han Fig. 3 smooth curve.
     LiHanSmoothCurve {
