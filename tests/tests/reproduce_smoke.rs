@@ -127,13 +127,51 @@ fn quick_reproduce_writes_a_complete_finite_summary() {
             .len(),
         6
     );
-    assert_eq!(
-        metric("koivo_guo_repeat", "rms_error_per_repeat_rad")
+    let len = |id: &str, name: &str| -> usize {
+        metric(id, name)
             .as_array()
-            .unwrap()
-            .len(),
-        5
+            .unwrap_or_else(|| panic!("{id}: {name} is not a list"))
+            .len()
+    };
+    for name in [
+        "rms_error_per_repeat_rad",
+        "startup_rms_error_per_repeat_rad",
+        "startup_rms_error_reset_per_repeat_rad",
+    ] {
+        assert_eq!(len("koivo_guo_repeat", name), 5, "{name}");
+    }
+    assert!(metric("koivo_guo_repeat", "startup_window_s").is_number());
+    // one row per payload, one column per joint
+    let table = metric("koivo_guo_payload", "rms_error_per_payload_per_joint_rad");
+    let rows = table.as_array().unwrap();
+    assert_eq!(rows.len(), 5);
+    assert!(rows.iter().all(|r| r.as_array().unwrap().len() == 6));
+    for id in [
+        "li_han_3dof_curve",
+        "li_han_puma_curve17",
+        "li_han_puma_curve17_fast",
+    ] {
+        let n = len(id, "damping_scales");
+        assert!(n >= 3, "{id}: damping_scales");
+        assert_eq!(len(id, "max_hand_error_m_per_damping_scale"), n, "{id}");
+    }
+    assert_eq!(len("li_han_3dof_lines", "min_distance_to_origin_m_per_line"), 3);
+    assert_eq!(
+        len("li_han_3dof_lines", "distances_m"),
+        len("li_han_3dof_lines", "max_hand_error_m_per_distance")
     );
+    // every entry that simulated says how far the simulated state left the limits
+    for e in experiments
+        .iter()
+        .filter(|e| !e["metrics"].as_object().unwrap().is_empty())
+    {
+        let v = &e["metrics"]["max_joint_limit_violation"];
+        assert!(
+            v.as_f64().is_some_and(|x| x >= 0.0),
+            "{}: max_joint_limit_violation {v}",
+            e["id"]
+        );
+    }
     assert_eq!(
         metric("koivo_guo_payload", "max_error_per_payload_rad")
             .as_array()
@@ -141,13 +179,8 @@ fn quick_reproduce_writes_a_complete_finite_summary() {
             .len(),
         5
     );
-    assert_eq!(
-        metric("koivo_guo_period_sweep", "max_error_per_period_rad")
-            .as_array()
-            .unwrap()
-            .len(),
-        3
-    );
+    assert_eq!(len("koivo_guo_period_sweep", "periods_s"), 5);
+    assert_eq!(len("koivo_guo_period_sweep", "max_error_per_period_rad"), 5);
     assert!(
         metric("li_han_3dof_speed_sweep", "speeds_m_per_s")
             .as_array()
@@ -171,6 +204,7 @@ fn quick_reproduce_writes_a_complete_finite_summary() {
     );
     assert!(metric("li_han_3dof_moving_target", "time_to_within_1cm_s").is_number());
     assert!(metric("li_han_puma_curve17", "settling_time_s").as_f64().unwrap() <= 2.0);
+    assert!(metric("li_han_puma_curve17", "rotor_inertia_max_hand_error_m").is_number());
 
     let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
     for id in &ids {

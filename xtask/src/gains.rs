@@ -1,36 +1,50 @@
-//! The rules the reproduce scenarios' gains come from, so no number in
-//! `xtask/scenarios/*.toml` is hand-tuned: `cargo xtask gains` prints them,
-//! and a test checks the files against them.
+//! The rules the reproduce scenarios' gains and start configurations come
+//! from, so no number in `xtask/scenarios/*.toml` is hand-tuned: `cargo
+//! xtask gains` prints them, and a test checks the files against them.
 //!
-//! The papers give no damping for Li–Han (14) and no baseline gains at all.
-//! The rules use the joint-space inertia at a stated configuration:
+//! The papers give no damping for Li–Han (14), no start configuration and
+//! no baseline gains at all. The rules:
 //!
-//! * Li–Han K_d: the Cartesian spring β acts on joint i like a torsional
-//!   spring of stiffness `K_ii = β (JᵀJ)_ii` (J the 3×n position Jacobian);
-//!   `K_d,i = 2 ζ √(K_ii M_ii)` with ζ = 0.7 gives each joint, alone, a
-//!   damping ratio of 0.7. A joint the spring does not reach (a PUMA wrist
-//!   joint when the hand point is the wrist centre) gets
-//!   `K_d,i = M_ii / 0.1 s` (its speed decays with a 0.1 s time constant).
-//!   β is the constant gain, or β(0) = k (1 + 1/c) for the nonlinear gain (18)
-//!   (its value at the small errors of tracking).
+//! * Start configurations: every run starts at rest inside the joint
+//!   limits, at the IK solution of its path's start point from a stated
+//!   seed (which picks the branch), limits enforced
+//!   ([`start_configuration`]); `initial.q` in the files, 6 decimals.
+//! * Li–Han K_d, *balanced damping* ([`li_han_damping_balanced`], stated in
+//!   `docs/reproduce.md` before its results were seen): the Cartesian spring
+//!   β acts on joint i like a torsional spring `K_ii = β (JᵀJ)_ii` (J the
+//!   3×n position Jacobian), natural frequency `ω_i = √(K_ii / M_ii)`; the
+//!   joint gets the damping ratio ζ_i solving `2 ζ = exp(−ζ ω_i t_s)`
+//!   ([`balanced_damping_ratio`]) for the experiment's settling window t_s,
+//!   `K_d,i = 2 ζ_i √(K_ii M_ii)`. A joint the spring does not reach (a
+//!   PUMA wrist joint when the hand point is the wrist centre) gets
+//!   `K_d,i = M_ii / 0.1 s`. β is the constant gain, or β(0) = k (1 + 1/c)
+//!   for the nonlinear gain (18) (its value at the small errors of
+//!   tracking). Evaluated at the run's start configuration.
 //! * Joint PD (N m/rad, N m s/rad): `kp_i = ω² M_ii`, `kv_i = 2 ζ ω M_ii`
 //!   with ω = 20 rad/s, ζ = 1 (critically damped, each joint alone).
 //! * Computed torque (1/s², 1/s): `kp = ω²`, `kv = 2 ζ ω`, same ω, ζ.
 //!
 //! `M_ii` includes the reflected rotor inertia G²Jm when the plant has it
-//! (PUMA 560: RTB drive data; Stanford: the `stanford` motor preset of
-//! `armctl-sim`).
+//! (PUMA 560 with rotor inertia: RTB drive data; Stanford: the `stanford`
+//! motor preset).
 
 use armctl_dynamics::{crba, frame_position_jacobian, Model};
 
-/// Damping ratio of the Li–Han rule.
-pub const LI_HAN_ZETA: f64 = 0.7;
 /// Time constant of an unsprung joint's damping (s).
 pub const UNSPRUNG_TIME_CONSTANT: f64 = 0.1;
 /// Bandwidth of the baseline servos (rad/s).
 pub const SERVO_OMEGA: f64 = 20.0;
 /// Damping ratio of the baseline servos.
 pub const SERVO_ZETA: f64 = 1.0;
+/// Settling window of the 3-DOF curve, speed sweep, lines and triangle (s):
+/// the "start transient" excluded from the curve's max error.
+pub const LH3_SETTLING_S: f64 = 1.0;
+/// Settling window of the PUMA curve (17) runs (s).
+pub const PUMA_SETTLING_S: f64 = 2.0;
+/// β(0) of the nonlinear gain (18), 300 (1 + 1/0.07) N/m.
+pub const BETA18_AT_ZERO: f64 = 300.0 * (1.0 + 1.0 / 0.07);
+/// The constant gain of the Li–Han runs, the base gain k of (18) (N/m).
+pub const BETA_CONSTANT: f64 = 300.0;
 
 /// A run's start configuration, at rest at `point` (m, base frame): position
 /// IK with `armctl_trajectory::IkSolver` from `seed` (which picks the
@@ -138,22 +152,6 @@ pub fn li_han_damping_balanced(
     Ok((kd, zeta))
 }
 
-/// Li–Han joint damping by the rule above.
-pub fn li_han_damping(model: &Model, q: &[f64], armature: &[f64], beta: f64) -> Result<Vec<f64>, String> {
-    let (mii, jtj) = diagonals(model, q, armature)?;
-    Ok(mii
-        .iter()
-        .zip(&jtj)
-        .map(|(&m, &s)| {
-            if s > 1e-6 {
-                2.0 * LI_HAN_ZETA * (beta * s * m).sqrt()
-            } else {
-                m / UNSPRUNG_TIME_CONSTANT
-            }
-        })
-        .collect())
-}
-
 /// Joint PD gains (kp, kv) by the rule above.
 pub fn joint_pd(model: &Model, q: &[f64], armature: &[f64]) -> Result<(Vec<f64>, Vec<f64>), String> {
     let (mii, _) = diagonals(model, q, armature)?;
@@ -182,21 +180,103 @@ pub fn round3(x: f64) -> f64 {
 /// `(scenario file, dotted key, values)`.
 pub type ScenarioGain = (&'static str, &'static str, Vec<f64>);
 
-/// Every gain the reproduce scenario files hold, as `(file, dotted key,
-/// values)` by the rules above, rounded to 3 significant digits. A test
-/// checks the files against this list; `cargo xtask gains` prints it.
-pub fn scenario_gains() -> Result<Vec<ScenarioGain>, String> {
+/// Rounds to 6 decimals (the start configurations in the files, rad or m).
+pub fn round6(x: f64) -> f64 {
+    (x * 1e6).round() / 1e6 + 0.0 // no −0.0
+}
+
+/// The start configurations of the Li–Han runs, exact (not rounded).
+#[derive(Debug, Clone)]
+pub struct Starts {
+    /// 3-DOF arm at the start of the smooth curve.
+    pub curve: Vec<f64>,
+    /// 3-DOF arm at the start of the triangle.
+    pub triangle: Vec<f64>,
+    /// 3-DOF arm at the start of each Fig. 4 line.
+    pub lines: Vec<Vec<f64>>,
+    /// PUMA 560 at the start of curve (17).
+    pub puma: Vec<f64>,
+}
+
+/// [`start_configuration`] of every Li–Han run's path start, from the seeds
+/// of `armctl_trajectory::paper::seeds`. (The Koivo–Guo runs start on their
+/// IK reference, which is solved inside the limits.)
+pub fn starts() -> Result<Starts, String> {
     use armctl_dynamics::robots;
-    let r = |v: Vec<f64>| v.into_iter().map(round3).collect::<Vec<f64>>();
-    let beta18 = 300.0 * (1.0 + 1.0 / 0.07);
+    use armctl_trajectory::{paper, CartesianTrajectory};
     let lh3 = robots::li_han_3dof();
-    let q3 = [0.0; 3];
     let puma = robots::puma560();
-    let q6 = [0.0; 6];
-    let arm: Vec<f64> = robots::puma560_drives()
+    let e = |e: armctl_trajectory::TrajectoryError| e.to_string();
+    let curve_start = paper::li_han_smooth_curve(paper::LI_HAN_FIG3_SPEED)
+        .map_err(e)?
+        .sample(0.0)
+        .position;
+    let tri_start = paper::li_han_triangle().map_err(e)?.sample(0.0).position;
+    let puma_start = paper::li_han_curve17_puma(None).map_err(e)?.sample(0.0).position;
+    let mut lines = Vec::new();
+    for l in paper::li_han_lines().map_err(e)? {
+        lines.push(start_configuration(
+            &lh3,
+            l.start(),
+            &paper::seeds::LI_HAN_LINE_ELBOW_UP,
+        )?);
+    }
+    Ok(Starts {
+        curve: start_configuration(&lh3, curve_start, &paper::seeds::LI_HAN)?,
+        triangle: start_configuration(&lh3, tri_start, &paper::seeds::LI_HAN_TRIANGLE)?,
+        lines,
+        puma: start_configuration(&puma, puma_start, &paper::seeds::PUMA_CURVE17)?,
+    })
+}
+
+/// Li–Han K_d of the headline settings, by the balanced rule (not rounded).
+#[derive(Debug, Clone)]
+pub struct LiHanDamping {
+    /// 3-DOF arm, constant β, at the curve start, t_s = 1 s.
+    pub lh3_constant: Vec<f64>,
+    /// 3-DOF arm, gain (18).
+    pub lh3_gain18: Vec<f64>,
+    /// PUMA rigid body (the headline model), gain (18), t_s = 2 s.
+    pub puma_gain18: Vec<f64>,
+    /// PUMA with the reflected rotor inertia G²Jm, gain (18).
+    pub puma_rotor_gain18: Vec<f64>,
+    /// PUMA rigid body, constant β.
+    pub puma_constant: Vec<f64>,
+}
+
+/// The balanced-rule K_d of every Li–Han scenario.
+pub fn li_han_dampings(s: &Starts) -> Result<LiHanDamping, String> {
+    use armctl_dynamics::robots;
+    let lh3 = robots::li_han_3dof();
+    let puma = robots::puma560();
+    let rotor: Vec<f64> = robots::puma560_drives()
         .iter()
         .map(|d| d.reflected_inertia())
         .collect();
+    let kd = |m: &Model, q: &[f64], arm: &[f64], beta: f64, ts: f64| {
+        li_han_damping_balanced(m, q, arm, beta, ts).map(|(k, _)| k)
+    };
+    Ok(LiHanDamping {
+        lh3_constant: kd(&lh3, &s.curve, &[], BETA_CONSTANT, LH3_SETTLING_S)?,
+        lh3_gain18: kd(&lh3, &s.curve, &[], BETA18_AT_ZERO, LH3_SETTLING_S)?,
+        puma_gain18: kd(&puma, &s.puma, &[], BETA18_AT_ZERO, PUMA_SETTLING_S)?,
+        puma_rotor_gain18: kd(&puma, &s.puma, &rotor, BETA18_AT_ZERO, PUMA_SETTLING_S)?,
+        puma_constant: kd(&puma, &s.puma, &[], BETA_CONSTANT, PUMA_SETTLING_S)?,
+    })
+}
+
+/// Every gain and start configuration the reproduce scenario files hold, as
+/// `(file, dotted key, values)` by the rules above, gains rounded to 3
+/// significant digits, start configurations to 6 decimals. A test checks the
+/// files against this list; `cargo xtask gains` prints it.
+pub fn scenario_gains() -> Result<Vec<ScenarioGain>, String> {
+    use armctl_dynamics::robots;
+    let r = |v: &[f64]| v.iter().copied().map(round3).collect::<Vec<f64>>();
+    let r6 = |v: &[f64]| v.iter().copied().map(round6).collect::<Vec<f64>>();
+    let starts = starts()?;
+    let kd = li_han_dampings(&starts)?;
+    let lh3 = robots::li_han_3dof();
+    let puma = robots::puma560();
     let stanford = robots::stanford();
     let stanford_arm: Vec<f64> = armctl_control::MotorPreset::Stanford
         .motors()
@@ -204,10 +284,8 @@ pub fn scenario_gains() -> Result<Vec<ScenarioGain>, String> {
         .map(|m| m.rotor_inertia * m.gear_ratio * m.gear_ratio)
         .collect();
     let qs = [0.0, 0.0, 0.6, 0.0, 0.0, 0.0];
-    let kd3_const = r(li_han_damping(&lh3, &q3, &[], 300.0)?);
-    let kd3_18 = r(li_han_damping(&lh3, &q3, &[], beta18)?);
-    let (kp3, kv3) = joint_pd(&lh3, &q3, &[])?;
-    let (kpp, kvp) = joint_pd(&puma, &q6, &arm)?;
+    let (kp3, kv3) = joint_pd(&lh3, &[0.0; 3], &[])?;
+    let (kpp, kvp) = joint_pd(&puma, &starts.puma, &[])?;
     let (kps, kvs) = joint_pd(&stanford, &qs, &stanford_arm)?;
     let (ct_kp, ct_kv) = computed_torque();
     let mut out = Vec::new();
@@ -217,25 +295,46 @@ pub fn scenario_gains() -> Result<Vec<ScenarioGain>, String> {
         "lh3_triangle.toml",
         "lh3_moving_target.toml",
     ] {
-        out.push((f, "controller.joint_damping", kd3_const.clone()));
+        out.push((f, "controller.joint_damping", r(&kd.lh3_constant)));
     }
-    out.push(("lh3_curve_gain18.toml", "controller.joint_damping", kd3_18));
+    out.push((
+        "lh3_curve_gain18.toml",
+        "controller.joint_damping",
+        r(&kd.lh3_gain18),
+    ));
     out.push((
         "puma_curve17.toml",
         "controller.joint_damping",
-        r(li_han_damping(&puma, &q6, &arm, beta18)?),
+        r(&kd.puma_gain18),
+    ));
+    out.push((
+        "puma_curve17_rotor.toml",
+        "controller.joint_damping",
+        r(&kd.puma_rotor_gain18),
     ));
     out.push((
         "puma_curve17_constant.toml",
         "controller.joint_damping",
-        r(li_han_damping(&puma, &q6, &arm, 300.0)?),
+        r(&kd.puma_constant),
     ));
-    out.push(("lh3_joint_pd.toml", "controller.kp", r(kp3)));
-    out.push(("lh3_joint_pd.toml", "controller.kv", r(kv3)));
-    out.push(("puma_joint_pd.toml", "controller.kp", r(kpp)));
-    out.push(("puma_joint_pd.toml", "controller.kv", r(kvp)));
-    out.push(("kg_joint_pd.toml", "controller.kp", r(kps)));
-    out.push(("kg_joint_pd.toml", "controller.kv", r(kvs)));
+    for f in ["lh3_curve.toml", "lh3_curve_gain18.toml"] {
+        out.push((f, "initial.q", r6(&starts.curve)));
+    }
+    out.push(("lh3_lines.toml", "initial.q", r6(&starts.lines[0])));
+    out.push(("lh3_triangle.toml", "initial.q", r6(&starts.triangle)));
+    for f in [
+        "puma_curve17.toml",
+        "puma_curve17_rotor.toml",
+        "puma_curve17_constant.toml",
+    ] {
+        out.push((f, "initial.q", r6(&starts.puma)));
+    }
+    out.push(("lh3_joint_pd.toml", "controller.kp", r(&kp3)));
+    out.push(("lh3_joint_pd.toml", "controller.kv", r(&kv3)));
+    out.push(("puma_joint_pd.toml", "controller.kp", r(&kpp)));
+    out.push(("puma_joint_pd.toml", "controller.kv", r(&kvp)));
+    out.push(("kg_joint_pd.toml", "controller.kp", r(&kps)));
+    out.push(("kg_joint_pd.toml", "controller.kv", r(&kvs)));
     for f in [
         "lh3_computed_torque.toml",
         "puma_computed_torque.toml",

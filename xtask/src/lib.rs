@@ -225,6 +225,9 @@ fn run_one(e: &Experiment, ctx: &Ctx) -> Ran {
     };
     let mut figures = Vec::new();
     if let Ok(o) = &mut outcome {
+        if let Some(v) = o.joint_limit_violation {
+            o.number("max_joint_limit_violation", v);
+        }
         let mut problems = Vec::new();
         for (name, m) in &o.metrics {
             if !m.is_finite() {

@@ -18,7 +18,8 @@ reproduce  runs both papers' experiments and writes REPORT.md, summary.json,
            if any experiment could not run (a claim that is not met is
            reported as FAIL, not an error); 2 on bad usage or unwritable output.
 list       prints the experiment ids.
-gains      prints the scenario gains by the rules of xtask/src/gains.rs.
+gains      prints the scenario gains and start configurations by the rules of
+           xtask/src/gains.rs.
 drives     derives the Stanford arm's DC-motor preset for the Koivo–Guo line
            (xtask/src/drives.rs) and prints it with the shipped preset's margins.";
 
@@ -64,7 +65,16 @@ fn main() -> ExitCode {
         Some("gains") => match xtask::gains::scenario_gains() {
             Ok(rows) => {
                 for (file, key, values) in rows {
-                    let v: Vec<String> = values.iter().map(|x| xtask::gains::format3(*x)).collect();
+                    let v: Vec<String> = values
+                        .iter()
+                        .map(|x| {
+                            if key == "initial.q" {
+                                format!("{x:.6}")
+                            } else {
+                                xtask::gains::format3(*x)
+                            }
+                        })
+                        .collect();
                     println!("{file}: {key} = [{}]", v.join(", "));
                 }
                 ExitCode::SUCCESS

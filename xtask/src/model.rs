@@ -142,6 +142,10 @@ pub struct Outcome {
     pub figures: Vec<FigureOut>,
     /// Log files written (relative to the output directory).
     pub logs: Vec<String>,
+    /// The largest distance any run of the experiment took a joint of the
+    /// *simulated* arm beyond its limits (rad or m); `None` before a run was
+    /// observed. Reported as the metric `max_joint_limit_violation`.
+    pub joint_limit_violation: Option<f64>,
 }
 
 impl Outcome {

@@ -75,17 +75,28 @@ fn escape_cell(s: &str) -> String {
 /// The metrics shown in the summary table for an experiment id.
 fn headline(id: &str) -> &'static [&'static str] {
     if id == "koivo_guo_line_literal" {
-        &["samples_run", "zero_command_max_hand_error_m"]
+        &[
+            "samples_run",
+            "zero_command_max_hand_error_m",
+            "b0_start_max_hand_error_m",
+        ]
     } else if id == "koivo_guo_repeat" {
-        &["rms_error_per_repeat_rad"]
+        &[
+            "startup_rms_error_per_repeat_rad",
+            "startup_rms_error_reset_per_repeat_rad",
+        ]
     } else if id == "koivo_guo_payload" {
-        &["max_error_per_payload_rad"]
+        &["max_over_min_ratio_per_joint"]
     } else if id == "koivo_guo_period_sweep" {
-        &["max_error_per_period_rad"]
+        &["periods_s", "max_error_per_period_rad"]
     } else if id.starts_with("koivo_guo") {
         &["max_hand_error_m", "final_error_per_joint"]
     } else if id == "li_han_3dof_speed_sweep" {
         &["max_hand_error_m_per_speed", "max_hand_error_m_per_speed_gain18"]
+    } else if id == "li_han_3dof_curve" {
+        &["max_hand_error_m", "best_max_hand_error_m_over_damping"]
+    } else if id == "li_han_3dof_lines" {
+        &["max_hand_error_m_per_line", "max_hand_error_m_per_distance"]
     } else if id.starts_with("li_han_3dof_lines") {
         &["max_hand_error_m_per_line"]
     } else if id.starts_with("li_han_3dof_triangle") {
@@ -94,6 +105,13 @@ fn headline(id: &str) -> &'static [&'static str] {
         &["time_to_within_1cm_s", "final_hand_error_m"]
     } else if id.contains("constant_gain") {
         &["max_hand_error_m", "gain18_max_hand_error_m"]
+    } else if id == "li_han_puma_curve17" || id == "li_han_puma_curve17_fast" {
+        &[
+            "max_hand_error_m",
+            "best_max_hand_error_m_over_damping",
+            "best_max_hand_error_m_over_damping_period_0_5ms",
+            "max_joint_limit_violation",
+        ]
     } else {
         &["max_hand_error_m"]
     }

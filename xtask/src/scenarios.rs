@@ -98,6 +98,53 @@ pub fn run(ctx: &Ctx, file: &str, overrides: &[Override]) -> Result<Run, RunFail
     })
 }
 
+/// `key = { k = v, … }`: replaces the whole table at `key` (e.g. a
+/// `[reference]` of another kind, whose keys the file's would not fit).
+pub fn table(key: &str, entries: Vec<Override>) -> Override {
+    (key.to_string(), toml::Value::Table(entries.into_iter().collect()))
+}
+
+/// `key = b`.
+pub fn boolean(key: &str, b: bool) -> Override {
+    (key.to_string(), toml::Value::Boolean(b))
+}
+
+/// Records what `run` found beyond its metrics: the simulator's warnings
+/// (references, and the simulated state, outside the joint limits) and
+/// where a failed run stopped, as notes; and the largest joint-limit
+/// excursion of the simulated state into `joint_limit_violation` (the
+/// maximum over the experiment's runs, `max_joint_limit_violation` in
+/// `summary.json`). Every experiment calls it for every run it makes.
+pub fn observe(out: &mut Outcome, run: &Run) {
+    for w in &run.summary.warnings {
+        out.note(format!("Simulator warning ({}): {w}", run.file));
+    }
+    if let Some(e) = run.error() {
+        out.note(format!(
+            "Run {} stopped at t = {:.3} s after {} samples: {e}",
+            run.describe(),
+            run.summary.simulated_s,
+            run.summary.samples
+        ));
+    }
+    let v = run.summary.max_joint_limit_violation;
+    out.joint_limit_violation = Some(out.joint_limit_violation.map_or(v, |w| w.max(v)));
+}
+
+/// For the runs of a supplementary sweep: only a run that stopped is noted
+/// (its joint-limit excursions do not enter `max_joint_limit_violation`,
+/// which describes the experiment's judged runs; an unstable sweep point
+/// can spin a joint through many turns).
+pub fn observe_sweep(out: &mut Outcome, run: &Run) {
+    if let Some(e) = run.error() {
+        out.note(format!(
+            "Sweep run {} stopped at t = {:.3} s: {e}",
+            run.describe(),
+            run.summary.simulated_s
+        ));
+    }
+}
+
 /// Writes `log` as `logs/<name>.csv` and records it in the outcome.
 pub fn write_log(ctx: &Ctx, outcome: &mut Outcome, name: &str, log: &Log) -> Result<(), RunFailure> {
     let rel = format!("logs/{name}.csv");

@@ -60,3 +60,49 @@ fn gains_follow_the_stated_rules() {
         }
     }
 }
+
+/// Every `initial.q` the files hold (by `xtask::gains::starts`) is inside
+/// the joint limits and puts the hand at its path's start, checked here by
+/// forward kinematics against the paper's paths.
+#[test]
+fn start_configurations_are_at_rest_on_the_path_inside_the_limits() {
+    use armctl_dynamics::{forward_kinematics, frame_position, robots, Model};
+    use armctl_trajectory::{paper, CartesianTrajectory};
+    let check = |name: &str, model: &Model, q: &[f64], target: nalgebra::Vector3<f64>| {
+        for (i, (x, j)) in q.iter().zip(model.joints()).enumerate() {
+            assert!(
+                *x >= j.limits.lower && *x <= j.limits.upper,
+                "{name}: joint {} at {x} outside [{}, {}]",
+                i + 1,
+                j.limits.lower,
+                j.limits.upper
+            );
+        }
+        let mut d = model.data();
+        forward_kinematics(model, &mut d, q).unwrap();
+        let p = frame_position(model, &d, model.tip()).unwrap();
+        assert!(
+            (p - target).norm() < 1e-5,
+            "{name}: hand {p:?}, path start {target:?}"
+        );
+    };
+    let r6 = |q: &[f64]| -> Vec<f64> { q.iter().map(|x| xtask::gains::round6(*x)).collect() };
+    let s = xtask::gains::starts().unwrap();
+    let lh3 = robots::li_han_3dof();
+    let puma = robots::puma560();
+    let curve = paper::li_han_smooth_curve(0.2).unwrap().sample(0.0).position;
+    check("3-DOF curve", &lh3, &r6(&s.curve), curve);
+    check(
+        "3-DOF triangle",
+        &lh3,
+        &r6(&s.triangle),
+        nalgebra::Vector3::new(0.5, 0.0, 0.0),
+    );
+    for (i, l) in paper::li_han_lines().unwrap().iter().enumerate() {
+        check(&format!("line {}", i + 1), &lh3, &r6(&s.lines[i]), l.start());
+    }
+    let c17 = paper::li_han_curve17_puma(None).unwrap().sample(0.0).position;
+    check("PUMA curve (17)", &puma, &r6(&s.puma), c17);
+    // the elbow-up branch on every line: the upper arm above the horizontal
+    assert!(s.lines.iter().all(|q| q[1] > 0.5), "{:?}", s.lines);
+}

@@ -7,16 +7,16 @@ use crate::figures;
 use crate::model::{Ctx, Outcome, RunFailure};
 use crate::scenarios::{self, float, floats, integer, string, Override, Run};
 use armctl_scenario::figures as plots;
-use armctl_sim::log::Layout;
 
-/// Start transient excluded from the 3-DOF curve's max error (s).
-pub const CURVE_TRANSIENT_S: f64 = 1.0;
-/// Settling time of the PUMA curve (17) runs (s); the issue allows ≤ 2 s.
-pub const PUMA_SETTLING_S: f64 = 2.0;
+/// Start transient excluded from the 3-DOF curve's max error (s): the
+/// settling window of its damping rule.
+pub const CURVE_TRANSIENT_S: f64 = crate::gains::LH3_SETTLING_S;
 /// Durations in quick mode (s): long runs are cut to this.
-const QUICK_DURATION_S: f64 = 3.0;
+pub(super) const QUICK_DURATION_S: f64 = 3.0;
+/// Scales of the rule's K_d in the damping sweeps (1 = the rule).
+pub const DAMPING_SCALES: [f64; 8] = [0.1, 0.3, 0.5, 0.7, 1.0, 1.4, 2.0, 3.0];
 
-fn method_name(m: Method) -> &'static str {
+pub(super) fn method_name(m: Method) -> &'static str {
     match m {
         Method::Paper => "Li–Han law (14)",
         Method::JointPdIk => "joint PD (IK reference)",
@@ -33,45 +33,48 @@ fn lh3_file(paper_file: &'static str, m: Method) -> &'static str {
     }
 }
 
-fn quick(ctx: &Ctx, mut ov: Vec<Override>) -> Vec<Override> {
+pub(super) fn quick(ctx: &Ctx, mut ov: Vec<Override>) -> Vec<Override> {
     if ctx.quick {
         ov.push(float("sim.duration_s", QUICK_DURATION_S));
     }
     ov
 }
 
-fn notes(out: &mut Outcome, run: &Run) {
-    for w in &run.summary.warnings {
-        out.note(format!("Simulator warning ({}): {w}", run.file));
-    }
-    if let Some(e) = run.error() {
-        out.note(format!(
-            "Run {} stopped at t = {:.3} s after {} samples: {e}",
-            run.describe(),
-            run.summary.simulated_s,
-            run.summary.samples
-        ));
-    }
+pub(super) fn notes(out: &mut Outcome, run: &Run) {
+    scenarios::observe(out, run);
 }
 
-fn stopped(out: &mut Outcome, run: &Run, what: &str) {
+pub(super) fn stopped(out: &mut Outcome, run: &Run, what: &str) {
     if let Some(e) = run.error() {
         out.fail(format!("{what}: the run stopped: {e}"));
     }
 }
 
-fn setup(run: &Run, m: Method, robot: &str) -> String {
+pub(super) fn setup(run: &Run, m: Method, robot: &str) -> String {
     format!(
-        "{}: {robot}, {} ({} samples, T = {} ms, plant step {} ms).",
+        "{}: {robot}, {} ({} samples, T = {} ms, plant step {} ms; start q = {}).",
         run.describe(),
         method_name(m),
         run.summary.samples,
         run.summary.period_s * 1e3,
-        run.summary.dt_s * 1e3
+        run.summary.dt_s * 1e3,
+        start_q(run)
     )
 }
 
-fn hand_figures(out: &mut Outcome, run: &Run, what: &str, log_y: bool) {
+/// The logged start configuration (rad or m), for setup texts.
+pub(super) fn start_q(run: &Run) -> String {
+    if run.log.is_empty() {
+        return "—".into();
+    }
+    let l = run.log.layout;
+    let row = run.log.row(0);
+    let v: Vec<String> = (0..l.n).map(|i| format!("{:.4}", row[l.q() + i])).collect();
+    format!("({})", v.join(", "))
+}
+
+/// Hand error against time and the hand path in space (top and side views).
+pub(super) fn hand_figures(out: &mut Outcome, run: &Run, what: &str, log_y: bool) {
     if run.log.len() < 2 {
         return;
     }
@@ -86,9 +89,56 @@ fn hand_figures(out: &mut Outcome, run: &Run, what: &str, log_y: bool) {
     ));
     out.figures.push(figures::out(
         "hand_path",
-        format!("{what}: hand position x, y, z against the reference"),
-        plots::hand_path(&format!("{what}: hand path"), &run.log),
+        format!("{what}: the hand path in space, actual (solid) over desired (dashed), seen from above and from the side (the paper's figures, \"unit: m\")"),
+        plots::hand_views(&format!("{what}: hand path"), &[(what.to_string(), &run.log)]),
     ));
+}
+
+/// The K_d a scenario file holds by the rule (`controller.joint_damping`).
+pub(super) fn rule_damping(file: &str) -> Result<Vec<f64>, RunFailure> {
+    crate::gains::scenario_gains()
+        .map_err(RunFailure)?
+        .into_iter()
+        .find(|(f, k, _)| *f == file && *k == "controller.joint_damping")
+        .map(|(_, _, v)| v)
+        .ok_or_else(|| RunFailure(format!("no damping rule for {file}")))
+}
+
+/// K_d × `scale` on the joints the spring reaches; an unsprung joint (PUMA
+/// wrist) keeps its time-constant damping, which costs no accuracy.
+pub(super) fn scaled_damping(base: &[f64], sprung: &[bool], scale: f64) -> Vec<f64> {
+    base.iter()
+        .zip(sprung)
+        .map(|(k, s)| if *s { k * scale } else { *k })
+        .collect()
+}
+
+/// Error against K_d scale, log y, with a horizontal criterion line and the
+/// rule (scale 1) marked.
+pub(super) fn damping_figure(
+    title: &str,
+    criterion_m: f64,
+    rows: Vec<(String, Vec<f64>)>,
+) -> armctl_plot::Figure {
+    let scales = DAMPING_SCALES.to_vec();
+    let all: Vec<f64> = rows
+        .iter()
+        .flat_map(|(_, v)| v.iter().copied())
+        .filter(|v| *v > 0.0)
+        .collect();
+    let lo = all.iter().copied().fold(criterion_m, f64::min) * 0.5;
+    let hi = all.iter().copied().fold(criterion_m, f64::max) * 2.0;
+    let mut panel = armctl_plot::Panel::new("max hand error after settling (m)").log_y();
+    for (name, v) in rows {
+        // a diverged run (−1) is drawn at the top of the axis
+        let v = v.iter().map(|e| if *e > 0.0 { *e } else { hi }).collect();
+        panel = panel.series(armctl_plot::Series::new(name, scales.clone(), v));
+    }
+    let (s0, s1) = (scales[0], scales[scales.len() - 1]);
+    panel = panel
+        .series(armctl_plot::Series::new("criterion", vec![s0, s1], vec![criterion_m, criterion_m]).dashed())
+        .series(armctl_plot::Series::new("the rule (×1)", vec![1.0, 1.0], vec![lo, hi]).dashed());
+    armctl_plot::Figure::new(title, "K_d scale (× the balanced-damping rule)").panel(panel)
 }
 
 // ------------------------------------------------------------------ 3-DOF curve
@@ -119,6 +169,45 @@ pub fn curve_3dof(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
     }
     notes(&mut out, &run);
     stopped(&mut out, &run, "curve");
+    if m == Method::Paper {
+        let base = rule_damping("lh3_curve.toml")?;
+        let sprung = vec![true; base.len()];
+        let mut errors = Vec::new();
+        for k in DAMPING_SCALES {
+            let mut ov = vec![floats(
+                "controller.joint_damping",
+                &scaled_damping(&base, &sprung, k),
+            )];
+            ov.push(string("reference.kind", "li_han_smooth_curve"));
+            ov.push(float("reference.speed_m_s", 0.2));
+            let r = scenarios::run(ctx, "lh3_curve.toml", &quick(ctx, ov))?;
+            scenarios::observe_sweep(&mut out, &r);
+            errors.push(if r.ok() {
+                r.log
+                    .metrics_window(CURVE_TRANSIENT_S, f64::INFINITY)
+                    .max_hand_error_m
+            } else {
+                -1.0
+            });
+        }
+        out.list("damping_scales", DAMPING_SCALES.to_vec());
+        out.list("max_hand_error_m_per_damping_scale", errors.clone());
+        let best = errors
+            .iter()
+            .copied()
+            .filter(|e| *e > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        out.number("best_max_hand_error_m_over_damping", best);
+        out.figures.push(figures::out(
+            "error_vs_damping",
+            "3-DOF curve at 0.2 m/s, constant β = 300 N/m: max hand error after the 1 s transient against the K_d scale (1 = the balanced-damping rule); dashed: the 0.045 m criterion (the paper's ≈ 3 cm + 50 %)",
+            damping_figure(
+                "3-DOF curve: error against K_d",
+                0.045,
+                vec![("β = 300 N/m, 0.2 m/s".into(), errors)],
+            ),
+        ));
+    }
     if after.max_hand_error_m > 0.045 {
         out.fail(format!(
             "max hand error after {CURVE_TRANSIENT_S} s is {:.4} m > 0.045 m",
@@ -197,20 +286,63 @@ pub fn speed_sweep_3dof(ctx: &Ctx) -> Result<Outcome, RunFailure> {
 
 // ------------------------------------------------------------------ 3-DOF lines
 
+/// Distances above the singular origin of the line sweep (m): the Fig. 4
+/// line at every height in turn.
+pub const LINE_DISTANCES_M: [f64; 9] = [0.2, 0.15, 0.1, 0.07, 0.05, 0.03, 0.02, 0.01, 0.0];
+/// Hold after each line (s).
+pub const LINE_HOLD_S: f64 = 1.0;
+
+/// The i-th Fig. 4 line for method `m`: its own start for law (14), the
+/// elbow-up IK seed for the IK baselines.
+fn line_overrides(m: Method, i: usize, q0: &[f64]) -> Vec<Override> {
+    let mut ov = vec![
+        string("reference.kind", "li_han_line"),
+        integer("reference.index", i as i64),
+        float("reference.hold", LINE_HOLD_S),
+    ];
+    if m == Method::Paper {
+        ov.push(floats("initial.q", q0));
+    } else {
+        ov.push(floats(
+            "reference.ik_seed",
+            &armctl_trajectory::paper::seeds::LI_HAN_LINE_ELBOW_UP,
+        ));
+    }
+    ov
+}
+
+/// The in-plane singular value of every logged sample: the second of the
+/// 3×3 position Jacobian's three. On the lines, which all cross the base
+/// axis (where joint 1 cannot move the hand and the smallest singular value
+/// is 0 on every line, harmlessly: no motion out of the plane y = 0 is
+/// needed), this is the one that falls with the distance to the origin.
+fn second_singular_values(run: &Run) -> Vec<f64> {
+    singular_value_profile(run)
+        .into_iter()
+        .map(|s| s.get(1).copied().unwrap_or(f64::NAN))
+        .collect()
+}
+
 /// `li_han_3dof_lines` and its baselines.
 pub fn lines_3dof(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
     let file = lh3_file("lh3_lines.toml", m);
+    let starts = crate::gains::starts().map_err(RunFailure)?;
     let mut runs = Vec::new();
     for i in 0..3 {
-        let ov = vec![
-            string("reference.kind", "li_han_line"),
-            integer("reference.index", i),
-        ];
+        let ov = line_overrides(
+            m,
+            i,
+            &starts.lines[i]
+                .iter()
+                .map(|x| crate::gains::round6(*x))
+                .collect::<Vec<_>>(),
+        );
         runs.push(scenarios::run(ctx, file, &quick(ctx, ov))?);
     }
+    let heights = armctl_trajectory::paper::LI_HAN_LINE_HEIGHTS;
     let mut out = Outcome {
         setup: format!(
-            "{} with `reference.index` = 0, 1, 2 (lines at x = 0.2, 0.1, 0 m; the last through the singular origin): Li–Han 3-DOF arm, {}.",
+            "{} with `reference.index` = 0, 1, 2: in the plane y = 0 through the base axis, from x = 0.5 to −0.1 m at heights {heights:?} m above the singular origin (the last through it), 0.2 m/s, each run from rest at its own start (elbow up), then a {LINE_HOLD_S} s hold. Li–Han 3-DOF arm, {}.",
             runs[0].describe(),
             method_name(m)
         ),
@@ -218,6 +350,16 @@ pub fn lines_3dof(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
         ..Outcome::default()
     };
     let max_err: Vec<f64> = runs.iter().map(|r| r.summary.all.max_hand_error_m).collect();
+    let end_of_move: Vec<f64> = runs
+        .iter()
+        .map(|r| {
+            r.summary
+                .parts
+                .iter()
+                .find(|p| p.label == "move")
+                .map_or(r.summary.all.final_hand_error_m, |p| p.metrics.final_hand_error_m)
+        })
+        .collect();
     let min_dist: Vec<f64> = runs
         .iter()
         .map(|r| {
@@ -228,16 +370,22 @@ pub fn lines_3dof(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
                 .fold(f64::INFINITY, f64::min)
         })
         .collect();
+    out.list("line_heights_m", heights.to_vec());
     out.list("max_hand_error_m_per_line", max_err.clone());
     out.list("min_distance_to_origin_m_per_line", min_dist);
+    out.list("end_of_move_hand_error_m_per_line", end_of_move.clone());
     out.list(
         "final_hand_error_m_per_line",
         runs.iter().map(|r| r.summary.all.final_hand_error_m).collect(),
     );
     out.list(
-        "min_singular_value_per_line",
+        "min_in_plane_singular_value_per_line",
         runs.iter()
-            .map(|r| min_singular_value(r, f64::NEG_INFINITY, f64::INFINITY))
+            .map(|r| {
+                second_singular_values(r)
+                    .into_iter()
+                    .fold(f64::INFINITY, f64::min)
+            })
             .collect(),
     );
     for (i, r) in runs.iter().enumerate() {
@@ -250,17 +398,25 @@ pub fn lines_3dof(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
             max_err[2], max_err[0]
         ));
     }
-    let final3 = runs[2].summary.all.final_hand_error_m;
-    if final3 > 0.03 {
+    if end_of_move[2] > 0.03 {
         out.fail(format!(
-            "hand error at the end of line 3 is {final3:.4} m > 0.03 m: tracking did not continue"
+            "hand error at the end of line 3 is {:.4} m > 0.03 m: tracking did not continue",
+            end_of_move[2]
         ));
+    }
+    if m == Method::Paper {
+        distance_sweep(ctx, &mut out, file)?;
     }
     let what = format!("{} — 3 lines", method_name(m));
     let named: Vec<(String, &armctl_sim::Log)> = runs
         .iter()
         .enumerate()
-        .map(|(i, r)| (format!("line {} (x = {} m)", i + 1, [0.2, 0.1, 0.0][i]), &r.log))
+        .map(|(i, r)| {
+            (
+                format!("line {} ({} m above the origin)", i + 1, heights[i]),
+                &r.log,
+            )
+        })
         .collect();
     out.figures.push(figures::out(
         "hand_error",
@@ -268,9 +424,9 @@ pub fn lines_3dof(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
         plots::hand_errors(&format!("{what}: hand error"), &named, false),
     ));
     out.figures.push(figures::out(
-        "line3_path",
-        format!("{what}: line 3 (through the origin), hand x, y, z against the reference"),
-        plots::hand_path(&format!("{what}: line 3"), &runs[2].log),
+        "hand_path",
+        format!("{what}: the three hand paths in space, actual (solid) over desired (dashed); the side view is the plane of the lines (Fig. 4, \"from top to bottom\")"),
+        plots::hand_views(&format!("{what}: hand paths"), &named),
     ));
     for (i, r) in runs.iter().enumerate() {
         scenarios::write_log(
@@ -283,10 +439,58 @@ pub fn lines_3dof(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
     Ok(out)
 }
 
+/// Supplementary (not judged): the same line at every distance of
+/// [`LINE_DISTANCES_M`] above the origin, law (14), each from its own start.
+fn distance_sweep(ctx: &Ctx, out: &mut Outcome, file: &str) -> Result<(), RunFailure> {
+    use armctl_trajectory::paper;
+    let model = armctl_dynamics::robots::li_han_3dof();
+    let mut errors = Vec::new();
+    for d in LINE_DISTANCES_M {
+        let line = paper::li_han_line_at(d).map_err(|e| RunFailure(e.to_string()))?;
+        let q0 = crate::gains::start_configuration(&model, line.start(), &paper::seeds::LI_HAN_LINE_ELBOW_UP)
+            .map_err(RunFailure)?;
+        let (a, b) = (line.start(), line.end());
+        let ov = vec![
+            scenarios::table(
+                "reference",
+                vec![
+                    string("kind", "line"),
+                    floats("from_m", &[a.x, a.y, a.z]),
+                    floats("to_m", &[b.x, b.y, b.z]),
+                    float("speed_m_s", paper::LI_HAN_FIG3_SPEED),
+                    float("blend_s", paper::LI_HAN_BLEND_TIME),
+                    float("hold", LINE_HOLD_S),
+                ],
+            ),
+            floats("initial.q", &q0),
+        ];
+        let r = scenarios::run(ctx, file, &quick(ctx, ov))?;
+        scenarios::observe_sweep(out, &r);
+        errors.push(if r.ok() {
+            r.summary.all.max_hand_error_m
+        } else {
+            -1.0
+        });
+    }
+    out.list("distances_m", LINE_DISTANCES_M.to_vec());
+    out.list("max_hand_error_m_per_distance", errors.clone());
+    out.figures.push(figures::out(
+        "error_vs_distance",
+        "Max hand error of the Fig. 4 line against its distance above the singular origin (same speed, length, direction and K_d; supplementary, not judged)",
+        figures::xy(
+            "3-DOF lines: error against distance to the origin",
+            "distance of the line above the origin (m)",
+            "max hand error (m)",
+            vec![("law (14), β = 300 N/m".into(), LINE_DISTANCES_M.to_vec(), errors)],
+        ),
+    ));
+    Ok(())
+}
+
 // ------------------------------------------------------------------ 3-DOF triangle
 
-/// Smallest singular value of the 3×n position Jacobian per logged sample.
-fn singular_values(run: &Run) -> Vec<f64> {
+/// The 3×n position Jacobian's singular values (descending) per logged sample.
+fn singular_value_profile(run: &Run) -> Vec<Vec<f64>> {
     let model = armctl_dynamics::robots::li_han_3dof();
     let mut data = model.data();
     let l = run.log.layout;
@@ -297,22 +501,22 @@ fn singular_values(run: &Run) -> Vec<f64> {
             match armctl_dynamics::frame_position_jacobian(&model, &mut data, q, model.tip()) {
                 Ok((_, j)) => {
                     let j = nalgebra::DMatrix::from_fn(3, j.ncols(), |a, b| j[(a, b)]);
-                    j.singular_values().iter().cloned().fold(f64::INFINITY, f64::min)
+                    let mut s: Vec<f64> = j.singular_values().iter().copied().collect();
+                    s.sort_by(|a, b| b.total_cmp(a));
+                    s
                 }
-                Err(_) => f64::NAN,
+                Err(_) => vec![f64::NAN; 3],
             }
         })
         .collect()
 }
 
-fn min_singular_value(run: &Run, t0: f64, t1: f64) -> f64 {
-    let t = plots::times(&run.log);
-    singular_values(run)
+/// Smallest singular value of the 3×n position Jacobian per logged sample.
+fn singular_values(run: &Run) -> Vec<f64> {
+    singular_value_profile(run)
         .into_iter()
-        .zip(t)
-        .filter(|(_, t)| *t >= t0 && *t <= t1)
-        .map(|(s, _)| s)
-        .fold(f64::INFINITY, f64::min)
+        .map(|s| s.last().copied().unwrap_or(f64::NAN))
+        .collect()
 }
 
 /// `li_han_3dof_triangle` and its baselines.
@@ -447,221 +651,4 @@ pub fn moving_target_3dof(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
         &run.log,
     )?;
     Ok(out)
-}
-
-// ------------------------------------------------------------------ PUMA curve (17)
-
-fn puma_file(m: Method, constant_gain: bool) -> &'static str {
-    match (m, constant_gain) {
-        (Method::Paper, false) => "puma_curve17.toml",
-        (Method::Paper, true) => "puma_curve17_constant.toml",
-        (Method::JointPdIk, _) => "puma_joint_pd.toml",
-        (Method::ComputedTorque, _) => "puma_computed_torque.toml",
-    }
-}
-
-fn puma_run(ctx: &Ctx, file: &str, fast: bool) -> Result<Run, RunFailure> {
-    let mut ov = vec![string("reference.kind", "li_han_curve17")];
-    if fast {
-        ov.push(float("reference.peak_speed_m_s", 0.5));
-    }
-    scenarios::run(ctx, file, &quick(ctx, ov))
-}
-
-fn puma_metrics(out: &mut Outcome, run: &Run, prefix: &str) -> f64 {
-    let after = run.log.metrics_window(PUMA_SETTLING_S, f64::INFINITY);
-    out.number(&format!("{prefix}max_hand_error_m"), after.max_hand_error_m);
-    out.number(
-        &format!("{prefix}rms_hand_error_after_settling_m"),
-        after.rms_hand_error_m,
-    );
-    out.number(
-        &format!("{prefix}max_hand_error_whole_run_m"),
-        run.summary.all.max_hand_error_m,
-    );
-    out.number(
-        &format!("{prefix}rms_hand_error_whole_run_m"),
-        run.summary.all.rms_hand_error_m,
-    );
-    after.max_hand_error_m
-}
-
-fn peak_reference_speed(run: &Run) -> f64 {
-    let l = run.log.layout;
-    let rows: Vec<&[f64]> = run.log.rows().collect();
-    rows.windows(2)
-        .map(|w| {
-            let dt = w[1][Layout::T] - w[0][Layout::T];
-            let d: f64 = (0..3)
-                .map(|c| (w[1][l.tipref() + c] - w[0][l.tipref() + c]).powi(2))
-                .sum();
-            if dt > 0.0 {
-                d.sqrt() / dt
-            } else {
-                0.0
-            }
-        })
-        .fold(0.0, f64::max)
-}
-
-fn puma(ctx: &Ctx, m: Method, fast: bool) -> Result<Outcome, RunFailure> {
-    let run = puma_run(ctx, puma_file(m, false), fast)?;
-    let what = if fast {
-        "curve (17) at 0.5 m/s peak"
-    } else {
-        "curve (17)"
-    };
-    let mut out = Outcome {
-        setup: setup(
-            &run,
-            m,
-            &format!("PUMA 560 with reflected rotor inertia, {what}, from rest on the curve"),
-        ),
-        pass: true,
-        ..Outcome::default()
-    };
-    out.number("settling_time_s", PUMA_SETTLING_S);
-    let e = puma_metrics(&mut out, &run, "");
-    out.number("peak_reference_speed_m_per_s", peak_reference_speed(&run));
-    notes(&mut out, &run);
-    stopped(&mut out, &run, what);
-    if e >= 1e-3 {
-        out.fail(format!(
-            "max hand error after {PUMA_SETTLING_S} s is {e:.3e} m, not below 1 mm"
-        ));
-    }
-    hand_figures(&mut out, &run, &format!("{} — PUMA {what}", method_name(m)), true);
-    if m == Method::Paper {
-        damping_sensitivity(ctx, &mut out, fast)?;
-    }
-    let id = format!(
-        "li_han_puma_curve17{}{}",
-        if fast { "_fast" } else { "" },
-        m.suffix()
-    );
-    scenarios::write_log(ctx, &mut out, &id, &run.log)?;
-    Ok(out)
-}
-
-/// Supplementary (not judged): the same run with the joint damping K_d of
-/// the rule scaled down, since the paper gives no K_d and the law's lag on a
-/// moving target grows with K_d q̇ / β.
-fn damping_sensitivity(ctx: &Ctx, out: &mut Outcome, fast: bool) -> Result<(), RunFailure> {
-    let base = crate::gains::scenario_gains()
-        .map_err(RunFailure)?
-        .into_iter()
-        .find(|(f, k, _)| *f == "puma_curve17.toml" && *k == "controller.joint_damping")
-        .map(|(_, _, v)| v)
-        .ok_or_else(|| RunFailure("no damping rule for puma_curve17.toml".into()))?;
-    let scales = [1.0, 0.3, 0.1, 0.03];
-    let mut errors = Vec::new();
-    for k in scales {
-        let kd: Vec<f64> = base.iter().map(|d| d * k).collect();
-        let mut ov = vec![
-            string("reference.kind", "li_han_curve17"),
-            floats("controller.joint_damping", &kd),
-        ];
-        if fast {
-            ov.push(float("reference.peak_speed_m_s", 0.5));
-        }
-        let run = scenarios::run(ctx, "puma_curve17.toml", &quick(ctx, ov))?;
-        let e = run
-            .log
-            .metrics_window(PUMA_SETTLING_S, f64::INFINITY)
-            .max_hand_error_m;
-        errors.push(if run.ok() { e } else { f64::NAN });
-        if let Some(err) = run.error() {
-            out.note(format!("Damping × {k}: the run stopped: {err}"));
-        }
-    }
-    out.list("damping_scales", scales.to_vec());
-    // A diverged run has no meaningful error; report it as −1 (and say so).
-    if errors.iter().any(|e| e.is_nan()) {
-        out.note("`max_hand_error_m_per_damping_scale` = −1 marks a scale whose run diverged.");
-    }
-    out.list(
-        "max_hand_error_m_per_damping_scale",
-        errors
-            .iter()
-            .map(|e| if e.is_nan() { -1.0 } else { *e })
-            .collect(),
-    );
-    out.note(format!(
-        "Supplementary, not judged: with K_d of the rule scaled by {scales:?} the max hand error after settling is {:?} m. The lag of law (14) on a moving target is about K_d q̇ / (β |J|), so the paper's < 1 mm needs a much lighter damping than ζ = 0.7; it gives no K_d.",
-        errors.iter().map(|e| crate::model::Metric::Number(*e).to_string()).collect::<Vec<_>>()
-    ));
-    Ok(())
-}
-
-/// `li_han_puma_curve17` and its baselines.
-pub fn puma_curve17(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
-    puma(ctx, m, false)
-}
-
-/// `li_han_puma_curve17_fast` and its baselines.
-pub fn puma_curve17_fast(ctx: &Ctx, m: Method) -> Result<Outcome, RunFailure> {
-    puma(ctx, m, true)
-}
-
-fn puma_constant(ctx: &Ctx, fast: bool) -> Result<Outcome, RunFailure> {
-    let constant = puma_run(ctx, puma_file(Method::Paper, true), fast)?;
-    let nonlinear = puma_run(ctx, puma_file(Method::Paper, false), fast)?;
-    let what = if fast {
-        "curve (17) at 0.5 m/s peak"
-    } else {
-        "curve (17)"
-    };
-    let mut out = Outcome {
-        setup: format!(
-            "{} (constant β = 300 N/m, the base gain of (18)) against {} (gain (18)): PUMA 560, {what}.",
-            constant.describe(),
-            nonlinear.describe()
-        ),
-        pass: true,
-        ..Outcome::default()
-    };
-    out.number("settling_time_s", PUMA_SETTLING_S);
-    out.number("beta_n_per_m", 300.0);
-    let ec = puma_metrics(&mut out, &constant, "");
-    let en = puma_metrics(&mut out, &nonlinear, "gain18_");
-    out.number("error_ratio_constant_over_gain18", ec / en.max(f64::MIN_POSITIVE));
-    notes(&mut out, &constant);
-    notes(&mut out, &nonlinear);
-    stopped(&mut out, &constant, "constant gain");
-    stopped(&mut out, &nonlinear, "gain (18)");
-    if ec <= en {
-        out.fail(format!(
-            "constant gain error {ec:.3e} m is not above the gain-(18) error {en:.3e} m"
-        ));
-    }
-    out.figures.push(figures::out(
-        "hand_error",
-        format!(
-            "PUMA 560, {what}: hand error with a constant gain β = 300 N/m and with the nonlinear gain (18)"
-        ),
-        plots::hand_errors(
-            &format!("PUMA {what}: constant gain against (18)"),
-            &[
-                ("constant β = 300 N/m".into(), &constant.log),
-                ("gain (18)".into(), &nonlinear.log),
-            ],
-            true,
-        ),
-    ));
-    let id = format!(
-        "li_han_puma_curve17{}_constant_gain",
-        if fast { "_fast" } else { "" }
-    );
-    scenarios::write_log(ctx, &mut out, &id, &constant.log)?;
-    Ok(out)
-}
-
-/// `li_han_puma_curve17_constant_gain`.
-pub fn puma_curve17_constant_gain(ctx: &Ctx) -> Result<Outcome, RunFailure> {
-    puma_constant(ctx, false)
-}
-
-/// `li_han_puma_curve17_fast_constant_gain`.
-pub fn puma_curve17_fast_constant_gain(ctx: &Ctx) -> Result<Outcome, RunFailure> {
-    puma_constant(ctx, true)
 }

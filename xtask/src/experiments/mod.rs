@@ -3,10 +3,14 @@
 //!
 //! The criteria were written down before any result was seen; they are
 //! restated in `docs/reproduce.md`. Changing one to make a result pass is
-//! not allowed: change it only if it misreads the paper, and say so there.
+//! not allowed: change it only if it misreads the paper, and say so there
+//! (the second pass, issue 11, changed those of `koivo_guo_repeat` and
+//! `koivo_guo_payload`, which measured the wrong thing; see
+//! `docs/reproduce.md`).
 
 pub mod koivo_guo;
 pub mod li_han;
+pub mod li_han_puma;
 
 use crate::model::{Ctx, Experiment, Kind, Outcome, Paper, RunFailure};
 
@@ -40,7 +44,7 @@ pub const KG_CONVERGENCE: &str = "for every joint, the RMS error over the second
 const LH_CURVE_CRITERION: &str = "max hand error after the first 1 s (start transient) ≤ 0.045 m \
     (the paper's ≈ 3 cm, +50 % because the paper gives neither the arm's masses nor β)";
 
-const LH_PUMA_CRITERION: &str = "max hand error after the stated settling time (≤ 2 s) < 1 mm";
+const LH_PUMA_CRITERION: &str = "over two revolutions from rest, the max hand error after the settling time stated before the run (2 s) < 1 mm";
 
 macro_rules! baseline {
     ($fn_name:ident, $task:path, $method:expr) => {
@@ -76,12 +80,16 @@ baseline!(lh_triangle_ct, li_han::triangle_3dof, Method::ComputedTorque);
 paper_run!(lh_moving, li_han::moving_target_3dof);
 baseline!(lh_moving_pd, li_han::moving_target_3dof, Method::JointPdIk);
 baseline!(lh_moving_ct, li_han::moving_target_3dof, Method::ComputedTorque);
-paper_run!(lh_puma, li_han::puma_curve17);
-baseline!(lh_puma_pd, li_han::puma_curve17, Method::JointPdIk);
-baseline!(lh_puma_ct, li_han::puma_curve17, Method::ComputedTorque);
-paper_run!(lh_puma_fast, li_han::puma_curve17_fast);
-baseline!(lh_puma_fast_pd, li_han::puma_curve17_fast, Method::JointPdIk);
-baseline!(lh_puma_fast_ct, li_han::puma_curve17_fast, Method::ComputedTorque);
+paper_run!(lh_puma, li_han_puma::puma_curve17);
+baseline!(lh_puma_pd, li_han_puma::puma_curve17, Method::JointPdIk);
+baseline!(lh_puma_ct, li_han_puma::puma_curve17, Method::ComputedTorque);
+paper_run!(lh_puma_fast, li_han_puma::puma_curve17_fast);
+baseline!(lh_puma_fast_pd, li_han_puma::puma_curve17_fast, Method::JointPdIk);
+baseline!(
+    lh_puma_fast_ct,
+    li_han_puma::puma_curve17_fast,
+    Method::ComputedTorque
+);
 
 const BASELINE_PD: &str = "Baseline (not a claim of the paper): independent joint PD servos on the \
     IK-converted reference, the conventional scheme of Li–Han Fig. 1, judged by the task's criterion.";
@@ -128,16 +136,16 @@ pub fn registry() -> Vec<Experiment> {
             Claim,
             "SISO STC with the paper's exact settings, straight line",
             "The paper's settings as printed (θ̂(0) = [1, 0, 0, 0], P(0) = 10⁴ I, ε = b̂⁰(k−1)², μ = 0.95, no floor on b̂⁰, no covariance guard, computed u in the regressor) give the Fig. 3 response.",
-            KG_CONVERGENCE,
+            "readings A (0/0 is an error) and B (0 V at 0/0) of the printed settings each meet the koivo_guo_line criterion; reading C (only b̂⁰(0) ≠ 0) is reported, not judged (it is not the printed setting)",
             koivo_guo::line_literal,
         ),
         e(
             "koivo_guo_repeat",
             KoivoGuo,
             Claim,
-            "Estimator memory over a repeated move",
-            "The parameters 'remember' their values along a repeated trajectory: repeating the line move (out and back, 5 times, no estimator reset) needs no new start-up transient.",
-            "every repeat after the first has an RMS error over the revolute joints at most that of the first repeat",
+            "Estimator memory over a repeated move: start-up transient with and without the carried-over estimates",
+            "The system memorises the parameter values along a trajectory by on-line tuning, which suits repeated work (the paper runs no repeat: the experiment is ours). The effect is in the start-up of a pass: starting from the previous pass's estimates should give a smaller transient than starting from θ̂(0).",
+            "the RMS error (revolute joints) over the first 0.1 s of a pass, averaged over passes 2–5, is below that of the twin run whose estimator is reset to θ̂(0), P(0) at every pass; and every pass after the first, with memory, is at or below pass 1",
             koivo_guo::repeat,
         ),
         e(
@@ -146,7 +154,7 @@ pub fn registry() -> Vec<Experiment> {
             Claim,
             "Payload 0–4 lb, straight line",
             "Payloads from 0 to 4 lb give similar responses.",
-            "the largest of the per-payload max errors (revolute joints) is at most 1.5 × the smallest",
+            "for every joint, the RMS error over the move (the transient) of the worst payload is at most 1.5 × that of the best",
             koivo_guo::payload,
         ),
         e(
@@ -171,9 +179,9 @@ pub fn registry() -> Vec<Experiment> {
             "koivo_guo_period_sweep",
             KoivoGuo,
             Claim,
-            "Sample period T ∈ {5, 10, 16} ms, straight line",
+            "Sample period T ∈ {5, 10, 16} ms judged, 25 and 33 ms reported, straight line",
             "Sampling at 60 Hz or faster (T ≤ 16 ms) gives smooth control.",
-            "at each of T = 5, 10 and 16 ms the line run meets the koivo_guo_line criterion",
+            "at each of T = 5, 10 and 16 ms the line run meets the koivo_guo_line criterion (25 and 33 ms, slower than 60 Hz, are reported, not judged)",
             koivo_guo::period_sweep,
         ),
         e("koivo_guo_line_joint_pd_ik", KoivoGuo, Baseline, "Baseline: joint PD on the straight line", BASELINE_PD, KG_CONVERGENCE, kg_line_pd),
@@ -203,9 +211,9 @@ pub fn registry() -> Vec<Experiment> {
             "li_han_3dof_lines",
             LiHan,
             Claim,
-            "3-DOF arm, three straight lines approaching the singular origin (Fig. 4)",
-            "On three lines, each closer to the singular origin and the last through it, the error grows near the singularity and tracking continues.",
-            "the max hand error on the line through the origin exceeds that on the farthest line, and tracking continues: the hand error at the end of the last line is ≤ 0.03 m (the paper's error scale)",
+            "3-DOF arm, three straight lines approaching the singular origin from top to bottom (Fig. 4)",
+            "On three lines at the same speed, each closer to the singular origin and the last through it, the closer to the singularity, the larger the error, but the tracking trend is unchanged.",
+            "the max hand error on the line through the origin exceeds that on the farthest line, and tracking continues: the hand error at the end of the last line's move is ≤ 0.03 m (the paper's error scale)",
             lh_lines,
         ),
         e(
@@ -230,8 +238,8 @@ pub fn registry() -> Vec<Experiment> {
             "li_han_puma_curve17",
             LiHan,
             Claim,
-            "PUMA 560, curve (17), nonlinear gain (18)",
-            "With the nonlinear gain (18) the PUMA 560 tracks curve (17) with an absolute error below 1 mm.",
+            "PUMA 560, curve (17), nonlinear gain (18) (Fig. 6, tracking a moving target from rest)",
+            "With the nonlinear gain (18) the PUMA 560 tracks curve (17), from rest, with an absolute error below 1 mm (\"the results are satisfactory, see Fig. 6\").",
             LH_PUMA_CRITERION,
             lh_puma,
         ),
@@ -239,7 +247,7 @@ pub fn registry() -> Vec<Experiment> {
             "li_han_puma_curve17_fast",
             LiHan,
             Claim,
-            "PUMA 560, curve (17) time-scaled to 0.5 m/s peak, nonlinear gain (18)",
+            "PUMA 560, curve (17) time-scaled to 0.5 m/s peak, nonlinear gain (18) (Fig. 6)",
             "The text states a hand speed of 0.5 m/s with an error below 1 mm (curve (17) as written peaks near 0.18 m/s; this run is time-scaled to 0.5 m/s).",
             LH_PUMA_CRITERION,
             lh_puma_fast,
@@ -251,7 +259,7 @@ pub fn registry() -> Vec<Experiment> {
             "PUMA 560, curve (17), constant gain β = 300 N/m",
             "A constant gain makes the restoring force vanish as ΔX → 0 and limits accuracy; the nonlinear gain (18) is what buys the < 1 mm.",
             "the max hand error after settling with the constant gain is larger than with the gain (18) on the same run (both run here)",
-            li_han::puma_curve17_constant_gain,
+            li_han_puma::puma_curve17_constant_gain,
         ),
         e(
             "li_han_puma_curve17_fast_constant_gain",
@@ -260,7 +268,7 @@ pub fn registry() -> Vec<Experiment> {
             "PUMA 560, curve (17) at 0.5 m/s, constant gain β = 300 N/m",
             "A constant gain makes the restoring force vanish as ΔX → 0 and limits accuracy; the nonlinear gain (18) is what buys the < 1 mm.",
             "the max hand error after settling with the constant gain is larger than with the gain (18) on the same run (both run here)",
-            li_han::puma_curve17_fast_constant_gain,
+            li_han_puma::puma_curve17_fast_constant_gain,
         ),
         e("li_han_3dof_curve_joint_pd_ik", LiHan, Baseline, "Baseline: joint PD, 3-DOF curve", BASELINE_PD, LH_CURVE_CRITERION, lh_curve_pd),
         e("li_han_3dof_curve_computed_torque", LiHan, Baseline, "Baseline: computed torque, 3-DOF curve", BASELINE_CT, LH_CURVE_CRITERION, lh_curve_ct),
