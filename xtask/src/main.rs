@@ -1,6 +1,8 @@
 //! `cargo xtask`: project automation. Parses arguments, runs, sets the exit
 //! status; everything else is in the library.
 
+mod fuzz;
+
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -12,6 +14,7 @@ USAGE:
     cargo xtask list
     cargo xtask gains
     cargo xtask drives
+    cargo xtask fuzz [--seconds N] [--target T]... [--update-corpus]
 
 reproduce  runs both papers' experiments and writes REPORT.md, summary.json,
            figures/ and logs/ to DIR (default target/reproduce). Exit status 1
@@ -21,7 +24,8 @@ list       prints the experiment ids.
 gains      prints the scenario gains and start configurations by the rules of
            xtask/src/gains.rs.
 drives     derives the Stanford arm's DC-motor preset for the Koivo–Guo line
-           (xtask/src/drives.rs) and prints it with the shipped preset's margins.";
+           (xtask/src/drives.rs) and prints it with the shipped preset's margins.
+fuzz       runs the AFL++ fuzz targets of crates/armctl-fuzz (docs/fuzzing.md).";
 
 fn parse(args: &[String]) -> Result<xtask::Options, String> {
     let mut opts = xtask::Options::new();
@@ -94,6 +98,7 @@ fn main() -> ExitCode {
                 ExitCode::FAILURE
             }
         },
+        Some("fuzz") => fuzz::main(&args[1..]),
         Some("list") => {
             for id in xtask::experiment_ids() {
                 println!("{id}");

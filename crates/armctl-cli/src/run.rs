@@ -1,85 +1,105 @@
 //! `armctl run SCENARIO.toml --out DIR [--set key=value]... [--no-plots]`:
 //! runs one scenario and writes `log.csv`, `summary.json` and figures
 //! (PNG + SVG): joint tracking, hand path, errors, commands, estimated
-//! parameters. A progress bar goes to stderr for long runs. A run that
-//! diverges still writes its partial log and summary, then fails (exit 1).
+//! parameters. A progress bar goes to stderr for long runs when stderr is
+//! a terminal. A run that diverges still writes its partial log and summary,
+//! then fails (exit 4, `docs/cli.md`).
 
+use crate::io::Messages;
+use crate::outdir::OutDir;
 use crate::CliError;
-use armctl_scenario::{self as scenario, parse_override, ProgressBar, RunProgress};
-use armctl_sim::log::Log;
+use armctl_scenario::{self as scenario, error_chain, parse_override, ProgressBar, RunProgress};
+use armctl_sim::log::{Layout, Log};
 use std::path::{Path, PathBuf};
 
-const USAGE: &str = "armctl run SCENARIO.toml --out DIR [--set key=value]... [--no-plots]";
-
-/// The directory after `--out` (shared by `run` and `sweep`).
-pub(crate) fn out_dir<'a>(it: &mut impl Iterator<Item = &'a String>) -> Result<PathBuf, CliError> {
-    it.next()
-        .map(PathBuf::from)
-        .ok_or_else(|| CliError::usage("`--out` needs a directory".into()))
-}
-
-/// The usage error for an unknown `--option` (shared by `run` and `sweep`).
-pub(crate) fn unknown_option(option: &str, usage: &str) -> CliError {
-    CliError::usage(format!("unknown option `{option}` ({usage})"))
-}
-
-struct Parsed {
+/// Arguments of `armctl run`.
+#[derive(Debug, clap::Args)]
+#[command(after_help = "Examples:\n  \
+    armctl run examples/pd_gravity_puma.toml --out out/pd\n  \
+    armctl run scenario.toml --out out/slow --set controller.period_s=0.01")]
+pub struct RunArgs {
+    /// The scenario file (TOML, docs/scenarios.md).
+    #[arg(value_name = "SCENARIO")]
     scenario: PathBuf,
+    /// Directory for log.csv, summary.json and the figures.
+    #[arg(short, long, value_name = "DIR")]
     out: PathBuf,
+    /// Override a scenario key before validation, e.g. `controller.period_s=0.01` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
     sets: Vec<String>,
-    plots: bool,
+    /// Write only log.csv and summary.json, no figures.
+    #[arg(long)]
+    no_plots: bool,
+    /// Use an existing output directory: remove the files an earlier armctl
+    /// run wrote there (listed in DIR/.armctl-outputs) and nothing else.
+    #[arg(long)]
+    force: bool,
+    /// Refuse a run whose log would need more memory than this (MiB).
+    #[arg(long, value_name = "MIB", default_value_t = DEFAULT_MAX_LOG_MIB)]
+    max_log_mib: u64,
 }
 
-fn parse(args: &[String]) -> Result<Parsed, CliError> {
-    let mut scenario = None;
-    let mut out = None;
-    let mut sets = Vec::new();
-    let mut plots = true;
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--out" => out = Some(out_dir(&mut it)?),
-            "--set" => sets.push(
-                it.next()
-                    .ok_or_else(|| CliError::usage("`--set` needs key=value".into()))?
-                    .clone(),
-            ),
-            "--no-plots" => plots = false,
-            s if s.starts_with("--") => return Err(unknown_option(s, USAGE)),
-            s if scenario.is_none() => scenario = Some(PathBuf::from(s)),
-            s => return Err(CliError::usage(format!("unexpected argument `{s}` ({USAGE})"))),
-        }
+/// Default of `--max-log-mib`: 1 GiB of log in memory.
+pub const DEFAULT_MAX_LOG_MIB: u64 = 1024;
+
+/// Refuses, before the run, a log larger than `max_mib`: the log holds every
+/// sample in memory (8 bytes per column), so a 10⁶-second scenario would
+/// otherwise abort on a failed allocation. States the size and the CSV's.
+pub(crate) fn check_log_size(built: &scenario::Built, max_mib: u64) -> Result<(), CliError> {
+    let rows = built.runner.samples() as u128;
+    // Joint, tip, command and energy columns; the controller's estimated
+    // parameters come on top (hence "at least").
+    let columns = Layout {
+        n: built.true_model.nv(),
+        p: 0,
     }
-    Ok(Parsed {
-        scenario: scenario.ok_or_else(|| CliError::usage(format!("no scenario file ({USAGE})")))?,
-        out: out.ok_or_else(|| CliError::usage(format!("missing `--out DIR` ({USAGE})")))?,
-        sets,
-        plots,
-    })
+    .width() as u128;
+    let bytes = rows * columns * 8;
+    if bytes > u128::from(max_mib) << 20 {
+        return Err(CliError::input(format!(
+            "{}: the log would hold {rows} samples × at least {columns} columns = at least {:.1} GiB in \
+             memory (limit {max_mib} MiB) and about {:.1} GiB of CSV; shorten `sim.duration_s`, raise \
+             `controller.period_s`, or raise the limit with --max-log-mib",
+            built.name,
+            bytes as f64 / f64::from(1u32 << 30),
+            (rows * columns * 22) as f64 / f64::from(1u32 << 30)
+        )));
+    }
+    Ok(())
+}
+
+/// Checks that `path` can be opened for reading: an unreadable scenario is an
+/// I/O error (exit 5), not invalid input.
+pub(crate) fn check_readable(path: &Path) -> Result<(), CliError> {
+    std::fs::File::open(path)
+        .map(drop)
+        .map_err(|e| CliError::io(path.display(), format!("cannot read: {e}")))
 }
 
 /// Runs the subcommand.
-pub fn main(args: &[String]) -> Result<(), CliError> {
-    let p = parse(args)?;
+pub fn main(p: RunArgs, msg: Messages) -> Result<(), CliError> {
+    check_readable(&p.scenario)?;
+    let out = OutDir::prepare(&p.out, p.force)?;
     let overrides = p
         .sets
         .iter()
         .map(|s| parse_override(s))
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| CliError::chain(&e))?;
-    let loaded = scenario::load_with_overrides(&p.scenario, &overrides).map_err(|e| CliError::chain(&e))?;
-    let mut built = scenario::build(&loaded).map_err(|e| CliError::chain(&e))?;
+        .map_err(|e| CliError::usage(format!("--set: {}", error_chain(&e))))?;
+    let loaded = scenario::load_with_overrides(&p.scenario, &overrides)
+        .map_err(|e| CliError::input(error_chain(&e)))?;
+    let mut built = scenario::build(&loaded).map_err(|e| CliError::input(error_chain(&e)))?;
     for w in &built.warnings {
-        eprintln!("armctl: warning: {w}");
+        msg.warning(w);
     }
+    check_log_size(&built, p.max_log_mib)?;
     let long = built.runner.samples() >= 500;
-    let bar = ProgressBar::new(&built.name, built.runner.samples(), long);
+    let bar = ProgressBar::new(&built.name, built.runner.samples(), long && msg.progress());
     let outcome = scenario::run_built(&mut built, &mut RunProgress(&bar));
     bar.close();
-    std::fs::create_dir_all(&p.out).map_err(|e| CliError::failed(format!("{}: {e}", p.out.display())))?;
-    write_outputs(&p.out, &outcome.log, &outcome.summary, p.plots)?;
+    write_outputs(&out, &outcome.log, &outcome.summary, !p.no_plots)?;
     let s = &outcome.summary;
-    println!(
+    msg.result(format_args!(
         "{}: {} ({} samples, {:.3} s): RMS hand error {:.3e} m, max {:.3e} m; saturated {:.1}% of samples; wrote {}",
         s.name,
         s.status,
@@ -89,9 +109,9 @@ pub fn main(args: &[String]) -> Result<(), CliError> {
         s.all.max_hand_error_m,
         100.0 * s.all.saturated_fraction,
         p.out.display()
-    );
+    ))?;
     match &s.error {
-        Some(e) => Err(CliError::failed(format!(
+        Some(e) => Err(CliError::simulation(format!(
             "{}: {e} (partial log written to {})",
             s.name,
             p.out.display()
@@ -100,29 +120,27 @@ pub fn main(args: &[String]) -> Result<(), CliError> {
     }
 }
 
-fn io_err(path: &Path) -> impl Fn(std::io::Error) -> CliError + '_ {
-    move |e| CliError::failed(format!("{}: {e}", path.display()))
-}
-
-/// Writes `log.csv`, `summary.json` and (optionally) the figures into `dir`.
+/// Writes `log.csv`, `summary.json` and (optionally) the figures into `dir`,
+/// each under a temporary name first.
 pub fn write_outputs(
-    dir: &Path,
+    dir: &OutDir,
     log: &Log,
     summary: &scenario::Summary,
     plots: bool,
 ) -> Result<(), CliError> {
-    let csv = dir.join("log.csv");
-    let f = std::fs::File::create(&csv).map_err(io_err(&csv))?;
-    log.write_csv(std::io::BufWriter::new(f)).map_err(io_err(&csv))?;
-    let js = dir.join("summary.json");
-    let text = serde_json::to_string_pretty(summary).map_err(CliError::failed)?;
-    std::fs::write(&js, text + "\n").map_err(io_err(&js))?;
+    let mut csv = dir.create("log.csv")?;
+    log.write_csv(&mut csv)
+        .map_err(|e| CliError::io(dir.path().join("log.csv").display(), e))?;
+    dir.commit("log.csv", csv)?;
+    let text = serde_json::to_string_pretty(summary).map_err(|e| CliError::io("summary.json", e))?;
+    let mut js = dir.create("summary.json")?;
+    js.write_str(&text)?;
+    js.write_str("\n")?;
+    dir.commit("summary.json", js)?;
     if plots && log.len() >= 2 {
         for (name, fig) in scenario::figures::standard(log) {
-            fig.save_png(dir.join(format!("{name}.png")))
-                .map_err(CliError::failed)?;
-            fig.save_svg(dir.join(format!("{name}.svg")))
-                .map_err(CliError::failed)?;
+            dir.write_with(&format!("{name}.png"), |tmp| fig.save_png(tmp))?;
+            dir.write_with(&format!("{name}.svg"), |tmp| fig.save_svg(tmp))?;
         }
     }
     Ok(())

@@ -19,7 +19,6 @@ pub mod integrator;
 pub mod limits;
 pub mod log;
 pub mod metrics;
-pub mod perturb;
 pub mod plant;
 pub mod reference;
 pub mod rng;
