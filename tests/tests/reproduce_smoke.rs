@@ -141,6 +141,25 @@ fn quick_reproduce_writes_a_complete_finite_summary() {
         assert_eq!(len("koivo_guo_repeat", name), 5, "{name}");
     }
     assert!(metric("koivo_guo_repeat", "startup_window_s").is_number());
+    // the twin is the same run until its first reset: pass 1 is identical,
+    // the later passes start from θ̂(0) and differ
+    let startup = |name: &str| -> Vec<f64> {
+        metric("koivo_guo_repeat", name)
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let (kept, reset) = (
+        startup("startup_rms_error_per_repeat_rad"),
+        startup("startup_rms_error_reset_per_repeat_rad"),
+    );
+    assert_eq!(kept[0], reset[0]);
+    assert!(
+        kept[1..].iter().zip(&reset[1..]).all(|(a, b)| a != b),
+        "{kept:?} {reset:?}"
+    );
     // one row per payload, one column per joint
     let table = metric("koivo_guo_payload", "rms_error_per_payload_per_joint_rad");
     let rows = table.as_array().unwrap();

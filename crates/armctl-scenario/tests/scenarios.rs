@@ -125,6 +125,11 @@ fn bad_input_is_rejected_before_the_run() {
             "kind = \"joint_quintc\"",
             "t.toml:19:8: unknown variant",
         ),
+        (
+            "period_s = 0.01",
+            "period_s = 0.01\nreset_at_repeats = true",
+            "controller.reset_at_repeats",
+        ),
     ];
     for (from, to, expect) in cases {
         assert!(PD.contains(from), "{from}");
@@ -247,4 +252,52 @@ fn period_not_a_multiple_of_dt_is_rejected_or_stepped_short() {
         "plant time {} vs last sample {t_last}",
         built.runner.plant.time()
     );
+}
+
+#[test]
+fn simulated_state_outside_the_joint_limits_is_a_warning_and_a_metric() {
+    // inside the limits: nothing reported
+    let inside = scenario::run(&load_str(PD, "pd.toml", Path::new(".")).unwrap()).unwrap();
+    assert_eq!(inside.summary.max_joint_limit_violation, 0.0);
+    assert!(inside
+        .summary
+        .joint_limit_violation_per_joint
+        .iter()
+        .all(|v| *v == 0.0));
+    assert!(!inside
+        .summary
+        .warnings
+        .iter()
+        .any(|w| w.contains("simulated state")));
+    // joint 1 of the PUMA 560 is driven to 3.0 rad, beyond its +160° (2.7925 rad)
+    let text = PD.replace(
+        "q_target = [0.3, -0.4, 0.5, 0.2, 0.3, -0.2]",
+        "q_target = [3.0, -0.4, 0.5, 0.2, 0.3, -0.2]",
+    );
+    let out = scenario::run(&load_str(&text, "pd.toml", Path::new(".")).unwrap()).unwrap();
+    assert!(out.is_ok(), "{:?}", out.summary.error);
+    let s = &out.summary;
+    let upper = 160f64.to_radians();
+    let q1_max = out
+        .log
+        .rows()
+        .map(|r| r[out.log.layout.q()])
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(q1_max > upper + 0.1, "joint 1 reached {q1_max}");
+    // the worst excursion is the logged one (or a plant step between samples beyond it)
+    let v = s.joint_limit_violation_per_joint[0];
+    assert!(
+        v >= q1_max - upper - 1e-12 && v < q1_max - upper + 0.05,
+        "{v} vs {}",
+        q1_max - upper
+    );
+    assert_eq!(s.max_joint_limit_violation, v);
+    assert!(s.joint_limit_violation_per_joint[1..].iter().all(|x| *x == 0.0));
+    let w: Vec<&String> = s
+        .warnings
+        .iter()
+        .filter(|w| w.contains("simulated state"))
+        .collect();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(w[0].contains("joint 1"), "{}", w[0]);
 }
