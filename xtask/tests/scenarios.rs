@@ -61,6 +61,34 @@ fn gains_follow_the_stated_rules() {
     }
 }
 
+/// The Li–Han examples of the repository's `examples/` hold the K_d and
+/// start configuration of the reproduce file they mirror (so a user copying
+/// an example gets the rule's gains, not the first pass's).
+#[test]
+fn li_han_examples_mirror_the_reproduce_files() {
+    let root = xtask::workspace_root();
+    let dir = xtask::default_scenario_dir();
+    let pairs = [
+        ("li_han_3dof_curve.toml", "lh3_curve.toml"),
+        ("li_han_3dof_curve_gain18.toml", "lh3_curve_gain18.toml"),
+        ("li_han_3dof_triangle.toml", "lh3_triangle.toml"),
+        ("li_han_3dof_line_singular.toml", "lh3_triangle.toml"), // line 3 starts at the triangle's corner
+        ("li_han_3dof_moving_target.toml", "lh3_moving_target.toml"),
+        ("li_han_puma_curve17.toml", "puma_curve17_rotor.toml"),
+    ];
+    let read = |p: std::path::PathBuf| -> toml::Table {
+        toml::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap()
+    };
+    for (example, source) in pairs {
+        let (e, s) = (read(root.join("examples").join(example)), read(dir.join(source)));
+        for key in ["controller.joint_damping", "initial.q"] {
+            let got = numbers(lookup(&e, key).unwrap_or_else(|| panic!("{example}: no {key}")));
+            let want = numbers(lookup(&s, key).unwrap());
+            assert_eq!(got, want, "{example}: {key} differs from {source}");
+        }
+    }
+}
+
 /// Every `initial.q` the files hold (by `xtask::gains::starts`) is inside
 /// the joint limits and puts the hand at its path's start, checked here by
 /// forward kinematics against the paper's paths.
