@@ -8,21 +8,35 @@ use armctl_dynamics::robots;
 use armctl_trajectory::{CartesianSample, JointSample};
 use nalgebra::{UnitQuaternion, Vector3};
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    // Only the measuring thread counts: the test harness allocates on its
+    // own threads at unpredictable times (under load it polluted a global
+    // count: "koivo_guo_block allocated 4 times", 0 when run alone).
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+fn count() {
+    if COUNTING.try_with(Cell::get).unwrap_or(false) {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -67,15 +81,24 @@ fn allocations_per_run(c: &mut dyn Controller) -> usize {
         c.applied(&applied);
     }
     let before = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(true));
     for k in 50..250 {
         c.step(&ms[k], &rs[k], &mut command).expect("step");
         c.applied(&applied);
     }
+    COUNTING.with(|c| c.set(false));
     ALLOCATIONS.load(Ordering::SeqCst) - before
 }
 
 #[test]
 fn every_controller_steps_without_allocating() {
+    // the counter sees this thread's allocations
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(true));
+    let probe: Vec<u8> = std::hint::black_box(Vec::with_capacity(8));
+    COUNTING.with(|c| c.set(false));
+    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before);
+    drop(probe);
     let model = robots::puma560();
     let n = model.nv();
     let t = 0.001;
@@ -137,6 +160,14 @@ fn every_controller_steps_without_allocating() {
             .unwrap(),
         ),
         Box::new(SisoStc::new(n, SisoStcConfig::guarded(0.016, n)).unwrap()),
+        // resets inside the counted window (samples at k ms, 50..250)
+        Box::new(
+            ResetSchedule::new(
+                SisoStc::new(n, SisoStcConfig::guarded(0.016, n)).unwrap(),
+                vec![0.1, 0.2],
+            )
+            .unwrap(),
+        ),
         Box::new(BlockStc::new(BlockStcConfig::guarded(0.016)).unwrap()),
     ];
     let motors = vec![
