@@ -175,9 +175,14 @@ fn sweeps(ctx: &Ctx, out: &mut Outcome, fast: bool) -> Result<(), RunFailure> {
     let base = rule_damping("puma_curve17.toml")?;
     let starts = crate::gains::starts().map_err(RunFailure)?;
     let puma = armctl_dynamics::robots::puma560();
-    let (_, zeta) =
-        crate::gains::li_han_damping_balanced(&puma, &starts.puma, &[], BETA18_AT_ZERO, PUMA_SETTLING_S)
-            .map_err(RunFailure)?;
+    let (_, zeta) = armctl_control::tuning::li_han_damping_balanced(
+        &puma,
+        &starts.puma,
+        &[],
+        BETA18_AT_ZERO,
+        PUMA_SETTLING_S,
+    )
+    .map_err(|e| RunFailure(e.to_string()))?;
     let sprung: Vec<bool> = zeta.iter().map(|z| !z.is_nan()).collect();
     let short = [
         float("plant.dt_s", SHORT_PERIOD_S),
@@ -220,8 +225,9 @@ fn sweeps(ctx: &Ctx, out: &mut Outcome, fast: bool) -> Result<(), RunFailure> {
     if !ctx.quick {
         let mut per_window = Vec::new();
         for ts in SETTLING_SWEEP_S {
-            let (kd, _) = crate::gains::li_han_damping_balanced(&puma, &starts.puma, &[], BETA18_AT_ZERO, ts)
-                .map_err(RunFailure)?;
+            let (kd, _) =
+                armctl_control::tuning::li_han_damping_balanced(&puma, &starts.puma, &[], BETA18_AT_ZERO, ts)
+                    .map_err(|e| RunFailure(e.to_string()))?;
             let kd: Vec<f64> = kd.into_iter().map(crate::gains::round3).collect();
             let mut ov = vec![floats("controller.joint_damping", &kd)];
             ov.extend(short.iter().cloned());
