@@ -15,9 +15,11 @@ pub mod error;
 mod inspect;
 mod io;
 mod outdir;
+mod plot;
 mod run;
 pub mod states;
 mod sweep;
+mod sweep_merge;
 
 pub use error::CliError;
 
@@ -49,6 +51,10 @@ enum Command {
     Run(run::RunArgs),
     /// Run many scenarios, or a sweep file's grid, and tabulate the results.
     Sweep(sweep::SweepArgs),
+    /// Join the summary tables of a sharded sweep (`sweep --shard I/N`).
+    SweepMerge(sweep_merge::SweepMergeArgs),
+    /// Draw columns of a log.csv or summary.csv to PNG or SVG.
+    Plot(plot::PlotArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell).
     Completions(completions::CompletionsArgs),
 }
@@ -60,6 +66,8 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
         Command::Dynamics(a) => dynamics_cmd::main(a),
         Command::Run(a) => run::main(a, msg),
         Command::Sweep(a) => sweep::main(a, msg),
+        Command::SweepMerge(a) => sweep_merge::main(a),
+        Command::Plot(a) => plot::main(a),
         Command::Completions(a) => completions::main(a, &mut Cli::command()),
     }
 }

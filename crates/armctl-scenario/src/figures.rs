@@ -2,9 +2,56 @@
 //! pictures: the standard set `armctl run` writes ([`standard`]), the
 //! building blocks the reproduction's figures use, and the series they are
 //! drawn from.
+//!
+//! Joints are labelled by their index from 0, as in the log's columns,
+//! warnings and `q[0]` ([`Numbering::Index`], `docs/decisions.md`); a
+//! figure that reproduces a paper's figure asks for the paper's numbering
+//! from 1 ([`Numbering::Paper`]) and says so in its caption.
 
 use armctl_plot::{Figure, Panel, Series};
 use armctl_sim::log::{Layout, Log};
+
+/// How a figure labels joint `j` (0-based index in the model's joint order).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Numbering {
+    /// The index from 0, as in the log's columns (`q_0`), warnings and code.
+    #[default]
+    Index,
+    /// From 1, as the papers number their joints.
+    Paper,
+}
+
+impl Numbering {
+    /// The number shown for joint `j`.
+    pub fn label(self, j: usize) -> usize {
+        match self {
+            Numbering::Index => j,
+            Numbering::Paper => j + 1,
+        }
+    }
+}
+
+/// What a controller logs as its parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ParameterKind {
+    /// Estimates (the Koivo–Guo controllers' θ̂ = (â², b̂⁰, b̂¹, ĥ)).
+    Estimates,
+    /// An internal state that is not an estimate: the Li–Han controller's
+    /// integrated error ΔX of (14), logged as `dX[k]`.
+    ControllerState,
+}
+
+/// What `log`'s parameter columns are; `None` when it has none.
+pub fn parameter_kind(log: &Log) -> Option<ParameterKind> {
+    let names = log.parameter_names();
+    if names.is_empty() {
+        None
+    } else if names.iter().all(|n| n.starts_with("dX[")) {
+        Some(ParameterKind::ControllerState)
+    } else {
+        Some(ParameterKind::Estimates)
+    }
+}
 
 /// Time column (s).
 pub fn times(log: &Log) -> Vec<f64> {
@@ -55,8 +102,8 @@ pub type ParameterGroup = (String, Vec<(String, Vec<f64>)>);
 
 /// Controller parameter series grouped by kind: names `joint{j}.{kind}`
 /// (`kind` up to a `[`), one group per kind, one series per parameter
-/// (joints numbered from 1). Names without a `.` form their own groups.
-pub fn parameter_groups(log: &Log) -> Vec<ParameterGroup> {
+/// (joints labelled by `numbering`). Names without a `.` form their own groups.
+pub fn parameter_groups(log: &Log, numbering: Numbering) -> Vec<ParameterGroup> {
     let base = log.layout.params();
     let mut groups: Vec<ParameterGroup> = Vec::new();
     for (i, name) in log.parameter_names().iter().enumerate() {
@@ -65,19 +112,20 @@ pub fn parameter_groups(log: &Log) -> Vec<ParameterGroup> {
         let label = if who.is_empty() {
             name.to_string()
         } else {
-            // joint0 → joint 1 (figures number joints from 1)
+            // joint0 → joint 0 (or joint 1 in the papers' numbering)
             let idx = who
                 .trim_start_matches("joint")
                 .parse::<usize>()
-                .map_or(who.to_string(), |j| format!("joint {}", j + 1));
-            // `a2[3]` (block MIMO: the entry multiplying joint 4's v(k−2)) → `, v4`
+                .map_or(who.to_string(), |j| format!("joint {}", numbering.label(j)));
+            // `a2[3]` (block MIMO: the entry multiplying v(k−2) of the
+            // group's joint 3) → `, v3` (or `, v4` in the papers' numbering)
             let rest = &kind[kind_key.len()..];
             match rest
                 .trim_start_matches('[')
                 .trim_end_matches(']')
                 .parse::<usize>()
             {
-                Ok(col) if !rest.is_empty() => format!("{idx}, v{}", col + 1),
+                Ok(col) if !rest.is_empty() => format!("{idx}, v{}", numbering.label(col)),
                 _ => format!("{idx}{rest}"),
             }
         };
@@ -90,9 +138,15 @@ pub fn parameter_groups(log: &Log) -> Vec<ParameterGroup> {
     groups
 }
 
-/// One panel per listed joint (0-based): actual (solid) against the
-/// reference (dashed, labelled `reference_label`).
-pub fn joint_tracking(title: &str, log: &Log, joints: &[usize], reference_label: &str) -> Figure {
+/// One panel per listed joint (0-based indices, labelled by `numbering`):
+/// actual (solid) against the reference (dashed, labelled `reference_label`).
+pub fn joint_tracking(
+    title: &str,
+    log: &Log,
+    joints: &[usize],
+    reference_label: &str,
+    numbering: Numbering,
+) -> Figure {
     let t = times(log);
     let mut fig = Figure::new(title, "time (s)");
     for &j in joints {
@@ -101,9 +155,10 @@ pub fn joint_tracking(title: &str, log: &Log, joints: &[usize], reference_label:
             .joint_names
             .get(j)
             .map_or(String::new(), |n| format!(" `{n}`"));
+        let n = numbering.label(j);
         fig = fig.panel(
-            Panel::new(format!("q{} ({})", j + 1, unit(log, j)))
-                .title(format!("joint {}{name}", j + 1))
+            Panel::new(format!("q{n} ({})", unit(log, j)))
+                .title(format!("joint {n}{name}"))
                 .series(Series::new("actual", t.clone(), q))
                 .series(Series::new(reference_label, t.clone(), q_ref).dashed()),
         );
@@ -112,18 +167,17 @@ pub fn joint_tracking(title: &str, log: &Log, joints: &[usize], reference_label:
 }
 
 /// Joint errors q − q_ref, one panel per joint, and the hand error.
-pub fn tracking_errors(title: &str, log: &Log) -> Figure {
+pub fn tracking_errors(title: &str, log: &Log, numbering: Numbering) -> Figure {
     let (l, t) = (log.layout, times(log));
     let mut fig = Figure::new(title, "time (s)");
     for i in 0..l.n {
         let e: Vec<f64> = log.rows().map(|r| r[l.q() + i] - r[l.qref() + i]).collect();
-        fig = fig.panel(
-            Panel::new(format!("e{} ({})", i + 1, unit(log, i))).series(Series::new(
-                format!("q{} − ref", i + 1),
-                t.clone(),
-                e,
-            )),
-        );
+        let n = numbering.label(i);
+        fig = fig.panel(Panel::new(format!("e{n} ({})", unit(log, i))).series(Series::new(
+            format!("q{n} − ref"),
+            t.clone(),
+            e,
+        )));
     }
     fig.panel(Panel::new("hand error (m)").series(Series::new("‖p − p_ref‖", t, hand_error(log))))
         .size(900, 200 * (l.n as u32 + 1))
@@ -185,12 +239,12 @@ pub fn hand_views(title: &str, runs: &[(String, &Log)]) -> Figure {
 }
 
 /// Commands before (dashed) and after (solid) saturation, one panel per joint.
-pub fn commands(title: &str, log: &Log) -> Figure {
+pub fn commands(title: &str, log: &Log, numbering: Numbering) -> Figure {
     let (l, t) = (log.layout, times(log));
     let mut fig = Figure::new(title, "time (s)");
     for i in 0..l.n {
         fig = fig.panel(
-            Panel::new(format!("u{}", i + 1))
+            Panel::new(format!("u{}", numbering.label(i)))
                 .series(Series::new("computed", t.clone(), log.column(l.u() + i)).dashed())
                 .series(Series::new("applied", t.clone(), applied(log, i))),
         );
@@ -199,19 +253,27 @@ pub fn commands(title: &str, log: &Log) -> Figure {
 }
 
 /// Applied commands of every joint in one panel (`unit`: V, N m, …).
-pub fn applied_commands(title: &str, log: &Log, unit: &str) -> Figure {
+pub fn applied_commands(title: &str, log: &Log, unit: &str, numbering: Numbering) -> Figure {
     let t = times(log);
     let series = (0..log.layout.n)
-        .map(|j| Series::new(format!("joint {}", j + 1), t.clone(), applied(log, j)))
+        .map(|j| {
+            Series::new(
+                format!("joint {}", numbering.label(j)),
+                t.clone(),
+                applied(log, j),
+            )
+        })
         .collect();
     Figure::single(title, "time (s)", format!("applied command ({unit})"), series)
 }
 
-/// Estimated controller parameters, one panel per kind (a², b⁰, b¹, h), at
-/// most six lines per panel (block MIMO has 18 Â₂ entries) so every legend
-/// fits; `None` without parameters.
-pub fn parameters(title: &str, log: &Log) -> Option<Figure> {
-    let groups = parameter_groups(log);
+/// The controller's logged parameters, one panel per kind (a², b⁰, b¹, h;
+/// Li–Han's ΔX), at most six lines per panel (block MIMO has 18 Â₂
+/// entries) so every legend fits; `None` without parameters. Estimates are
+/// labelled as such, a controller state ([`ParameterKind`]) is not.
+pub fn parameters(title: &str, log: &Log, numbering: Numbering) -> Option<Figure> {
+    let kind_of = parameter_kind(log)?;
+    let groups = parameter_groups(log, numbering);
     if groups.is_empty() || log.len() < 2 {
         return None;
     }
@@ -227,7 +289,11 @@ pub fn parameters(title: &str, log: &Log) -> Option<Figure> {
             } else {
                 kind.clone()
             };
-            let mut panel = Panel::new(format!("{kind} estimate")).title(title);
+            let y_label = match kind_of {
+                ParameterKind::Estimates => format!("{kind} estimate"),
+                ParameterKind::ControllerState => kind.clone(),
+            };
+            let mut panel = Panel::new(y_label).title(title);
             for (name, y) in chunk.iter() {
                 panel = panel.series(Series::new(name.clone(), t.clone(), y.clone()));
             }
@@ -265,30 +331,36 @@ pub fn hand_errors(title: &str, runs: &[(String, &Log)], log_y: bool) -> Figure 
     Figure::new(title, "time (s)").panel(panel)
 }
 
-/// The standard figures of a run (what `armctl run` writes): `joints`,
-/// `errors`, `cartesian`, `cartesian_xy`, `commands` and, for a controller
-/// with parameters, `parameters`.
+/// The standard figures of a run (what `armctl run` writes), joints
+/// numbered from 0 like the log: `joints`, `errors`, `cartesian`,
+/// `cartesian_xy`, `commands` and, for a controller with parameters,
+/// `parameters` (estimates) or `controller_state` (Li–Han's ΔX).
 pub fn standard(log: &Log) -> Vec<(String, Figure)> {
     let title = |what: &str| format!("{} — {what}", log.controller);
     let all: Vec<usize> = (0..log.layout.n).collect();
+    let index = Numbering::Index;
     let mut out = vec![
         (
             "joints".to_string(),
-            joint_tracking(&title("joint tracking"), log, &all, "reference"),
+            joint_tracking(&title("joint tracking"), log, &all, "reference", index),
         ),
         (
             "errors".to_string(),
-            tracking_errors(&title("tracking errors"), log),
+            tracking_errors(&title("tracking errors"), log, index),
         ),
         ("cartesian".to_string(), hand_path(&title("hand path"), log)),
         (
             "cartesian_xy".to_string(),
             hand_top_view(&title("hand path, top view"), log),
         ),
-        ("commands".to_string(), commands(&title("commands"), log)),
+        ("commands".to_string(), commands(&title("commands"), log, index)),
     ];
-    if let Some(p) = parameters(&title("estimated parameters"), log) {
-        out.push(("parameters".to_string(), p));
+    let (stem, what) = match parameter_kind(log) {
+        Some(ParameterKind::ControllerState) => ("controller_state", "controller state ΔX (Li–Han (14))"),
+        _ => ("parameters", "estimated parameters"),
+    };
+    if let Some(p) = parameters(&title(what), log, index) {
+        out.push((stem.to_string(), p));
     }
     out
 }

@@ -14,7 +14,6 @@
 
 pub mod drive;
 pub mod error;
-pub mod ik;
 pub mod integrator;
 pub mod limits;
 pub mod log;
@@ -24,7 +23,7 @@ pub mod reference;
 pub mod runner;
 
 pub use drive::JointDrive;
-pub use error::SimError;
+pub use error::{PlantError, SimError};
 pub use integrator::Integrator;
 pub use limits::{JointLimitMonitor, LimitExcursion, LimitStatus};
 pub use log::Log;

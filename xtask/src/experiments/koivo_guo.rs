@@ -115,20 +115,41 @@ fn tracking_figures(out: &mut Outcome, run: &Run, what: &str) {
     out.figures.push(figures::out(
         "joints_3_4",
         format!("{what}: joints 3 (prismatic, m) and 4 (rad), actual against nominal — the paper's Fig. 3"),
-        plots::joint_tracking(&format!("{what}: joints 3 and 4"), &run.log, &[2, 3], "nominal"),
+        plots::joint_tracking(
+            &format!("{what}: joints 3 and 4"),
+            &run.log,
+            &[2, 3],
+            "nominal",
+            plots::Numbering::Paper,
+        ),
     ));
     let all: Vec<usize> = (0..run.log.layout.n).collect();
     out.figures.push(figures::out(
         "joints_all",
         format!("{what}: every joint, actual against nominal"),
-        plots::joint_tracking(&format!("{what}: all joints"), &run.log, &all, "nominal"),
+        plots::joint_tracking(
+            &format!("{what}: all joints"),
+            &run.log,
+            &all,
+            "nominal",
+            plots::Numbering::Paper,
+        ),
     ));
     out.figures.push(figures::out(
         "commands",
         format!("{what}: applied motor voltages (after the ±40 V limit)"),
-        plots::applied_commands(&format!("{what}: commands"), &run.log, "V"),
+        plots::applied_commands(
+            &format!("{what}: commands"),
+            &run.log,
+            "V",
+            plots::Numbering::Paper,
+        ),
     ));
-    if let Some(f) = plots::parameters(&format!("{what}: estimated parameters"), &run.log) {
+    if let Some(f) = plots::parameters(
+        &format!("{what}: estimated parameters"),
+        &run.log,
+        plots::Numbering::Paper,
+    ) {
         out.figures.push(figures::out(
             "parameters",
             if run.log.parameter_names().iter().any(|n| n.contains('[')) {
