@@ -70,7 +70,7 @@ impl SisoStcConfig {
     /// Koivo–Guo Example 1 exactly: θ̂(0) = [1, 0, 0, 0], P(0) = 10⁴ I,
     /// μ = 0.95, ε = b̂⁰(k−1)², c = 0.5, |u| ≤ 40 V, no guards, no floor,
     /// the computed (unsaturated) u in the regressor; 0/0 is an error. The
-    /// velocity reference keeps the papers.md *use* reading; set
+    /// velocity reference keeps the docs/papers.md *use* reading; set
     /// `velocity_reference` to [`VelocityReference::Literal`] for the
     /// printed one.
     pub fn paper_literal(period: f64, n: usize) -> Self {
