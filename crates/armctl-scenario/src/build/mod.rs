@@ -11,6 +11,7 @@ mod controller;
 mod plant;
 mod reference;
 mod robot;
+mod warnings;
 
 pub use controller::{BoxedController, ControllerContext, ControllerFactory};
 
@@ -54,6 +55,9 @@ pub struct Built {
     pub reference_duration: f64,
     /// Findings that do not stop the run (e.g. a reference beyond joint limits).
     pub warnings: Vec<String>,
+    /// The log keeps every `log_every`-th sample (`[log] every`; the
+    /// runner is set so).
+    pub log_every: std::num::NonZeroUsize,
 }
 
 impl std::fmt::Debug for Built {
@@ -156,17 +160,21 @@ impl Builder {
             .set_state(0.0, &refs.q0, &refs.qd0)
             .map_err(at("initial"))?;
         let config = run_config(sc, sc.plant.dt_s, refs.duration)?;
-        let warnings = refs
-            .conversion
-            .as_ref()
-            .map_or_else(Vec::new, |r| reference::conversion_warnings(r, config.duration));
         check_metrics(&sc.metrics)?;
+        let warnings = warnings::run_warnings(
+            &nominal,
+            &refs.reference,
+            refs.conversion.as_ref(),
+            config.duration,
+            c.period_s,
+        );
         // the simulated state is checked against the joint limits on every
         // plant step (the plant has no stops; excursions are reported)
         let limits = armctl_sim::JointLimitMonitor::for_model(&truth);
-        let runner = Runner::new(plant.plant, controller, refs.reference, config)
+        let mut runner = Runner::new(plant.plant, controller, refs.reference, config)
             .and_then(|r| r.with_joint_limits(limits))
             .map_err(runner_error)?;
+        runner.set_log_every(sc.log.every);
         Ok(Built {
             name,
             runner,
@@ -176,6 +184,7 @@ impl Builder {
             metrics: sc.metrics.clone(),
             reference_duration: refs.duration,
             warnings,
+            log_every: sc.log.every,
         })
     }
 }

@@ -1,9 +1,10 @@
 //! `[reference]` and `[initial]`: the named path (a hand path, or a joint
 //! path), time scaling, repeats, out-and-back and holds with their labelled
 //! windows; the IK conversion of a hand path for a controller that reads
-//! joints (its joint-limit excursions and misses become warnings, clipped to
-//! the run); and the start state (on a hand path, the project's
-//! [`IkSolver`](armctl_trajectory::IkSolver) at the path's start point).
+//! joints (its IK misses and joint-limit excursions become warnings,
+//! over the run only: [`super::warnings`]); and the start state (on a hand
+//! path, the project's [`IkSolver`](armctl_trajectory::IkSolver) at the
+//! path's start point).
 
 use super::joint_list;
 use super::Part;
@@ -141,37 +142,6 @@ pub(crate) fn build(
         q0,
         qd0,
     })
-}
-
-/// Joint-limit excursions and IK misses of a conversion that fall inside
-/// a run of `run_end` seconds, as run warnings (nothing is clamped). The
-/// conversion covers the whole path; what happens after the run ends is
-/// left out, and a worst value beyond it is said to be.
-pub(crate) fn conversion_warnings(report: &ConversionReport, run_end: f64) -> Vec<String> {
-    let mut out = Vec::new();
-    for v in report.limit_violations.iter().filter(|v| v.first_time <= run_end) {
-        let worst = if v.worst_time <= run_end {
-            format!("worst {:.4} at t = {:.3} s", v.worst_value, v.worst_time)
-        } else {
-            format!("worst {:.4} after the run's end", v.worst_value)
-        };
-        out.push(format!(
-            "joint {} `{}`: the IK reference leaves its limits [{:.4}, {:.4}] from t = {:.3} s ({worst}); \
-             the plant does not enforce joint limits",
-            v.joint, v.name, v.lower, v.upper, v.first_time
-        ));
-    }
-    let misses: Vec<_> = report.ik_failures.iter().filter(|f| f.time <= run_end).collect();
-    if let Some(f) = misses.first() {
-        out.push(format!(
-            "IK missed its tolerance at {} samples (first at t = {:.3} s: residual {:.2e} m, {:.2e} rad)",
-            misses.len(),
-            f.time,
-            f.position_residual,
-            f.orientation_residual
-        ));
-    }
-    out
 }
 
 /// The configuration putting the tip at `target` (position only), by the
