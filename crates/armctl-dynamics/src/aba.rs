@@ -1,50 +1,125 @@
 //! Articulated-body algorithm for forward dynamics q̈ = M⁻¹(τ − C q̇ − g)
-//! (Featherstone 2008, Table 7.1), O(n), in body coordinates.
+//! (Featherstone 2008, Table 7.1), O(n), in body (internal-frame)
+//! coordinates, with the articulated inertias kept as three 3×3 blocks and
+//! moved to the parent through the canonical joints' cheap rotations.
 
-use nalgebra::{DVector, Matrix6, Vector6};
+use nalgebra::{DVector, Matrix3, Vector3};
 
 use crate::data::{check_arg, check_data, check_result, Data};
 use crate::error::DynamicsError;
-use crate::model::{JointModel, Model, NO_PARENT};
-use crate::spatial::{skew, Motion, Se3};
+use crate::joint::{with_joint, JointOps};
+use crate::model::{Model, NO_PARENT};
+use crate::spatial::{skew, sym_ix, BodyInertia, Force, Motion, Sym3};
 
-#[inline(always)]
-fn s6(jm: &JointModel) -> Vector6<f64> {
-    let a = jm.axis.vector();
-    if jm.prismatic {
-        Vector6::new(0.0, 0.0, 0.0, a.x, a.y, a.z)
-    } else {
-        Vector6::new(a.x, a.y, a.z, 0.0, 0.0, 0.0)
-    }
+/// A symmetric 6×6 spatial (articulated) inertia `[[a, b], [bᵀ, c]]`:
+/// `a` angular–angular, `b` angular–linear, `c` linear–linear, acting on
+/// motions `[ω; v]` to give forces `[n; f]`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct ArtInertia {
+    a: Sym3,
+    b: Matrix3<f64>,
+    c: Sym3,
 }
 
-/// `Xᵀ A X` for the motion transform X from parent to child (A symmetric,
-/// in child coordinates; result in parent coordinates), by 3×3 blocks:
-/// Xᵀ = T·diag(R, R) with T = [[1, p̂], [0, 1]], so with M = diag(R) A diag(R)ᵀ
-/// the result is [[M11 + p̂M21 − M12p̂ − p̂M22p̂, M12 + p̂M22], [·ᵀ, M22]].
-#[inline(always)]
-fn congruence(x: &Se3, a: &Matrix6<f64>) -> Matrix6<f64> {
-    let r = &x.r;
-    let a11 = a.fixed_view::<3, 3>(0, 0);
-    let a12 = a.fixed_view::<3, 3>(0, 3);
-    let a22 = a.fixed_view::<3, 3>(3, 3);
-    let m11 = r * a11 * r.transpose();
-    let m12 = r * a12 * r.transpose();
-    let m22 = r * a22 * r.transpose();
-    let ph = skew(&x.p);
-    let ph_m22 = ph * m22;
-    let n12 = m12 + ph_m22;
-    let n11 = m11 + ph * m12.transpose() - m12 * ph - ph_m22 * ph;
-    let mut out = Matrix6::zeros();
-    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&n11);
-    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&n12);
-    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&n12.transpose());
-    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&m22);
-    out
+impl ArtInertia {
+    #[inline(always)]
+    fn from_body(bi: &BodyInertia) -> ArtInertia {
+        ArtInertia {
+            a: bi.i,
+            b: skew(&bi.h),
+            c: Sym3([bi.m, bi.m, bi.m, 0.0, 0.0, 0.0]),
+        }
+    }
+
+    #[inline(always)]
+    fn mul_motion(&self, m: &Motion) -> Force {
+        Force {
+            n: self.a.mul_vec(&m.w) + self.b * m.v,
+            f: self.b.tr_mul(&m.w) + self.c.mul_vec(&m.v),
+        }
+    }
+
+    /// `self −= u wᵀ` for `w` a multiple of `u` (so the result stays symmetric).
+    #[inline(always)]
+    fn sub_outer(&mut self, u: &Force, w: &Force) {
+        let sym = |s: &mut Sym3, x: &Vector3<f64>, y: &Vector3<f64>| {
+            for a in 0..3 {
+                for b in a..3 {
+                    s.0[sym_ix(a, b)] -= x[a] * y[b];
+                }
+            }
+        };
+        sym(&mut self.a, &u.n, &w.n);
+        sym(&mut self.c, &u.f, &w.f);
+        self.b -= u.n * w.f.transpose();
+    }
+
+    #[inline(always)]
+    fn add_assign(&mut self, o: &ArtInertia) {
+        self.a = self.a.add(&o.a);
+        self.b += o.b;
+        self.c = self.c.add(&o.c);
+    }
+
+    /// `U = Iᴬ S`: for coordinate axes a column, picked at compile time.
+    #[inline(always)]
+    fn times_s<J: JointOps>(&self, j: &J) -> Force {
+        let sg = j.sign();
+        let col_sym = |s: &Sym3, k: usize| Vector3::new(s.at(0, k), s.at(1, k), s.at(2, k)) * sg;
+        match J::COORDINATE {
+            // S = ±e_k angular: column k of [[a], [bᵀ]].
+            Some((false, k)) => Force {
+                n: col_sym(&self.a, k),
+                f: self.b.row(k).transpose() * sg,
+            },
+            // S = ±e_k linear: column k of [[b], [c]].
+            Some((true, k)) => Force {
+                n: self.b.column(k).into_owned() * sg,
+                f: col_sym(&self.c, k),
+            },
+            None => self.mul_motion(&j.s_times(1.0)),
+        }
+    }
+
+    /// `Xᵀ A X`: the child-frame inertia in parent coordinates. Rotation
+    /// first (cheap for coordinate-axis joints), then the shift by `p`:
+    /// with `T = p̂ c` and `W = p̂ bᵀ`, `b' = b + T`, `a' = a + W + Wᵀ − T p̂`.
+    #[inline(always)]
+    fn moved_to_parent<J: JointOps>(&self, x: &J) -> ArtInertia {
+        let a = x.rot_sym(&self.a);
+        let b = x.rot_mat(&self.b);
+        let c = x.rot_sym(&self.c);
+        let p = x.p();
+        let cm = c.to_matrix();
+        let t = Matrix3::from_columns(&[
+            p.cross(&cm.column(0).into_owned()),
+            p.cross(&cm.column(1).into_owned()),
+            p.cross(&cm.column(2).into_owned()),
+        ]);
+        let w = Matrix3::from_columns(&[
+            p.cross(&b.row(0).transpose()),
+            p.cross(&b.row(1).transpose()),
+            p.cross(&b.row(2).transpose()),
+        ]);
+        // (T p̂)_ij for i ≤ j, with p̂ e_0 = (0, pz, −py), p̂ e_1 = (−pz, 0, px), p̂ e_2 = (py, −px, 0).
+        let tp = |i: usize, j: usize| match j {
+            0 => t[(i, 1)] * p.z - t[(i, 2)] * p.y,
+            1 => t[(i, 2)] * p.x - t[(i, 0)] * p.z,
+            _ => t[(i, 0)] * p.y - t[(i, 1)] * p.x,
+        };
+        let e = |i: usize, j: usize| a.at(i, j) + w[(i, j)] + w[(j, i)] - tp(i, j);
+        ArtInertia {
+            a: Sym3([e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(0, 2), e(1, 2)]),
+            b: b + t,
+            c,
+        }
+    }
 }
 
 /// Forward dynamics q̈ = M⁻¹(τ − C q̇ − g) (ABA), into `data.qdd`.
 ///
+/// With armature `a` (see [`Model::armature`]) the joint-space articulated
+/// inertia is `Dᵢ = SᵢᵀIᴬᵢSᵢ + aᵢ`, i.e. q̈ = (M + diag a)⁻¹(τ − C q̇ − g).
 /// Fails with [`DynamicsError::Singular`] if a joint's articulated inertia
 /// about its axis is not positive (e.g. a subtree that is a point mass on the
 /// joint axis).
@@ -62,52 +137,74 @@ pub fn aba<'d>(
     let n = m.jm.len();
     // Pass 1: velocities, bias accelerations, rigid-body inertias and bias forces.
     for (i, jm) in m.jm.iter().enumerate() {
-        let x = jm.local_transform(q[i]);
-        d.li_m_i[i] = x;
+        let x = jm.xform(q[i], &mut d.xg[i]);
+        d.x[i] = x;
         let vp = if jm.parent == NO_PARENT {
             Motion::ZERO
         } else {
             d.v[jm.parent]
         };
-        let v = x.act_inv_motion(&vp).add(&jm.s_times(qd[i]));
+        let (v, c) = with_joint!(jm, &x, &d.xg[i], |j| {
+            let v = j.inv_motion(&vp).add(&j.s_times(qd[i]));
+            (v, j.cross_s(&v, qd[i]))
+        });
         d.v[i] = v;
-        d.c[i] = jm.cross_s(&v, qd[i]);
-        d.ia[i] = jm.inertia.to_matrix6();
-        d.pa[i] = v.cross_force(&jm.inertia.mul_motion(&v)).to_vector6();
+        d.c[i] = c;
+        d.ia[i] = ArtInertia::from_body(&jm.inertia);
+        d.pa[i] = v.cross_force(&jm.inertia.mul_motion(&v));
     }
     // Pass 2: articulated inertias, leaves to root.
     for i in (0..n).rev() {
         let jm = &m.jm[i];
-        let s = s6(jm);
-        let u = d.ia[i] * s;
-        // D = SᵀIᴬS + armature (the rotor spins with the joint rate only).
-        let dd = s.dot(&u) + m.armature[i];
-        if dd.is_nan() || dd <= 0.0 || dd.is_infinite() {
+        let ia = d.ia[i];
+        let pa = d.pa[i];
+        let ci = d.c[i];
+        let armature = m.armature[i];
+        let taui = tau[i];
+        let step = with_joint!(jm, &d.x[i], &d.xg[i], |j| {
+            let u = ia.times_s(&j);
+            // D = SᵀIᴬS + armature (the rotor spins with the joint rate only).
+            let dd = j.s_dot(&u) + armature;
+            if dd.is_nan() || dd <= 0.0 || dd.is_infinite() {
+                None
+            } else {
+                let dinv = 1.0 / dd;
+                let uu = taui - j.s_dot(&pa);
+                let to_parent = (jm.parent != NO_PARENT).then(|| {
+                    let ud = Force {
+                        n: u.n * dinv,
+                        f: u.f * dinv,
+                    };
+                    let mut ia = ia;
+                    ia.sub_outer(&u, &ud);
+                    let mut pa = pa;
+                    pa.add_assign(&ia.mul_motion(&ci));
+                    pa.add_assign(&Force {
+                        n: ud.n * uu,
+                        f: ud.f * uu,
+                    });
+                    (ia.moved_to_parent(&j), j.act_force(&pa))
+                });
+                Some((u, dinv, uu, to_parent))
+            }
+        });
+        let Some((u, dinv, uu, to_parent)) = step else {
             return Err(DynamicsError::Singular {
                 joint: m.joints[i].name.clone(),
             });
-        }
-        let dinv = 1.0 / dd;
-        let uu = tau[i] - s.dot(&d.pa[i]);
+        };
         d.u[i] = u;
         d.d_inv[i] = dinv;
         d.uu[i] = uu;
-        if jm.parent != NO_PARENT {
-            let ia = d.ia[i] - u * u.transpose() * dinv;
-            let pa = d.pa[i] + ia * d.c[i].to_vector6() + u * (uu * dinv);
-            let x = &d.li_m_i[i];
-            let ia_p = congruence(x, &ia);
-            let pa_p = x
-                .act_force(&crate::spatial::Force::from_vector6(&pa))
-                .to_vector6();
+        if let Some((ia_p, pa_p)) = to_parent {
             let p = jm.parent;
-            d.ia[p] += ia_p;
-            d.pa[p] += pa_p;
+            d.ia[p].add_assign(&ia_p);
+            d.pa[p].add_assign(&pa_p);
         }
     }
     // Pass 3: accelerations, root to leaves.
     let a0 = Motion {
-        w: nalgebra::Vector3::zeros(),
+        w: Vector3::zeros(),
         v: -m.gravity,
     };
     for (i, jm) in m.jm.iter().enumerate() {
@@ -116,10 +213,14 @@ pub fn aba<'d>(
         } else {
             d.a[jm.parent]
         };
-        let a = d.li_m_i[i].act_inv_motion(&ap).add(&d.c[i]);
-        let qddi = (d.uu[i] - d.u[i].dot(&a.to_vector6())) * d.d_inv[i];
+        let (ci, ui, uu, dinv) = (d.c[i], d.u[i], d.uu[i], d.d_inv[i]);
+        let (qddi, a) = with_joint!(jm, &d.x[i], &d.xg[i], |j| {
+            let a = j.inv_motion(&ap).add(&ci);
+            let qddi = (uu - a.dot(&ui)) * dinv;
+            (qddi, a.add(&j.s_times(qddi)))
+        });
         d.qdd[i] = qddi;
-        d.a[i] = a.add(&jm.s_times(qddi));
+        d.a[i] = a;
     }
     check_result("aba", d.qdd.as_slice())?;
     Ok(&d.qdd)
@@ -128,17 +229,64 @@ pub fn aba<'d>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Matrix6;
+
+    fn to6(a: &ArtInertia) -> Matrix6<f64> {
+        let mut m = Matrix6::zeros();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&a.a.to_matrix());
+        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&a.b);
+        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&a.b.transpose());
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&a.c.to_matrix());
+        m
+    }
 
     #[test]
     fn block_congruence_equals_matrix_product() {
-        let x = Se3 {
-            r: *nalgebra::Rotation3::from_euler_angles(0.4, -0.3, 1.2).matrix(),
-            p: nalgebra::Vector3::new(0.2, -0.5, 0.7),
-        };
+        use crate::joint::{AxisRot, Pris, PrisGeneral, Rev, RevGeneral};
         let b = Matrix6::from_fn(|i, j| ((i * 7 + j * 3) % 11) as f64 * 0.1 - 0.4);
-        let a = b * b.transpose() + Matrix6::identity();
-        let xm = x.motion_matrix_inv();
-        let want = xm.transpose() * a * xm;
-        assert!((congruence(&x, &a) - want).abs().max() < 1e-12);
+        let full = b * b.transpose() + Matrix6::identity();
+        let ai = ArtInertia {
+            a: Sym3::from_matrix(&full.fixed_view::<3, 3>(0, 0).into_owned()),
+            b: full.fixed_view::<3, 3>(0, 3).into_owned(),
+            c: Sym3::from_matrix(&full.fixed_view::<3, 3>(3, 3).into_owned()),
+        };
+        let (s, c) = 0.7f64.sin_cos();
+        let p = Vector3::new(0.2, -0.5, 0.7);
+        fn check<J: JointOps>(j: &J, ai: &ArtInertia, full: &Matrix6<f64>) {
+            let xm = j.to_se3().motion_matrix_inv();
+            let want = xm.transpose() * full * xm;
+            assert!((to6(&ai.moved_to_parent(j)) - want).abs().max() < 1e-12);
+            // U = Iᴬ S against the matrix product.
+            let s6 = j.s_times(1.0);
+            let u = ai.times_s(j);
+            let u6 = full * nalgebra::Vector6::new(s6.w.x, s6.w.y, s6.w.z, s6.v.x, s6.v.y, s6.v.z);
+            let got = nalgebra::Vector6::new(u.n.x, u.n.y, u.n.z, u.f.x, u.f.y, u.f.z);
+            assert!((got - u6).amax() < 1e-12);
+        }
+        let r = AxisRot { s, c };
+        check(
+            &Rev::<0> {
+                r: AxisRot { s, c },
+                sign: -1.0,
+                p,
+            },
+            &ai,
+            &full,
+        );
+        check(
+            &Rev::<1> {
+                r: AxisRot { s, c },
+                sign: 1.0,
+                p,
+            },
+            &ai,
+            &full,
+        );
+        check(&Rev::<2> { r, sign: 1.0, p }, &ai, &full);
+        let g = *nalgebra::Rotation3::from_euler_angles(0.4, -0.3, 1.2).matrix();
+        let a = Vector3::new(0.3, -0.5, 0.8).normalize();
+        check(&RevGeneral { r: g, a, p }, &ai, &full);
+        check(&Pris::<1> { sign: -1.0, p }, &ai, &full);
+        check(&PrisGeneral { a, p }, &ai, &full);
     }
 }

@@ -1,13 +1,14 @@
 //! [`ModelBuilder`]: assembles a tree joint by joint, merges fixed frames'
 //! inertia into their parent bodies, validates, and freezes into a [`Model`].
 
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Matrix3, Vector3};
 
+use crate::canonical::canonicalise;
 use crate::error::{Location, ModelError};
 use crate::model::{
-    Axis, Frame, FrameId, Inertia, Joint, JointIndex, JointLimits, JointModel, JointType, Model, NO_PARENT,
+    Frame, FrameId, Inertia, Joint, JointIndex, JointLimits, JointModel, JointType, Model, NO_PARENT,
 };
-use crate::spatial::{BodyInertia, Se3};
+use crate::spatial::{mat3_mul, BodyInertia, Se3};
 
 /// Builds a [`Model`] joint by joint (used by the URDF and DH loaders and
 /// by users constructing robots in code).
@@ -186,30 +187,34 @@ impl ModelBuilder {
                 });
             }
         }
-        let jm: Vec<JointModel> = self
-            .joints
-            .iter()
-            .zip(&self.body_inertia)
-            .map(|(j, bi)| JointModel {
-                parent: j.parent.unwrap_or(NO_PARENT),
+        // Canonical joints (see canonical.rs): each body's internal frame,
+        // then its inertia and attached frames re-expressed in it.
+        let mut jm: Vec<JointModel> = Vec::with_capacity(n);
+        for (j, bi) in self.joints.iter().zip(&self.body_inertia) {
+            let parent = j.parent.unwrap_or(NO_PARENT);
+            let parent_q = match j.parent {
+                Some(p) => jm[p].frame_rot.map_or(Matrix3::identity(), |f| f.q),
+                None => Matrix3::identity(),
+            };
+            let c = canonicalise(
+                &parent_q,
+                j.placement.rotation.to_rotation_matrix().matrix(),
+                &j.placement.translation.vector,
+                &j.joint_type,
+            );
+            let mut joint = JointModel {
+                parent,
                 prismatic: j.joint_type.is_prismatic(),
-                axis: Axis::classify(&j.joint_type.axis()),
-                placement: Se3::from_isometry(&j.placement),
-                place_q: j.placement.rotation,
-                place_qa: {
-                    let a = j.joint_type.axis();
-                    j.placement.rotation.quaternion() * nalgebra::Quaternion::new(0.0, a.x, a.y, a.z)
-                },
-                place_identity: j.placement.rotation.quaternion().coords
-                    == nalgebra::Vector4::new(0.0, 0.0, 0.0, 1.0)
-                    || j.placement.rotation.quaternion().coords
-                        == nalgebra::Vector4::new(0.0, 0.0, 0.0, -1.0),
-                mass: bi.m,
-                com: Inertia::from_body(bi).com,
-                i_com: Inertia::from_body(bi).inertia_com,
-                inertia: *bi,
-            })
-            .collect();
+                axis: c.axis,
+                sign: c.sign,
+                offset: c.offset,
+                trans: c.trans,
+                inertia: BodyInertia::ZERO,
+                frame_rot: c.frame_rot,
+            };
+            joint.set_model_inertia(bi);
+            jm.push(joint);
+        }
         let mut joints = self.joints;
         for (j, bi) in joints.iter_mut().zip(&self.body_inertia) {
             j.inertia = Inertia::from_body(bi);
@@ -217,7 +222,22 @@ impl ModelBuilder {
         let frame_se3 = self
             .frames
             .iter()
-            .map(|f| (f.parent.unwrap_or(NO_PARENT), Se3::from_isometry(&f.placement)))
+            .map(|f| {
+                let x = Se3::from_isometry(&f.placement);
+                match f.parent {
+                    None => (NO_PARENT, x),
+                    Some(b) => match &jm[b].frame_rot {
+                        None => (b, x),
+                        Some(q) => (
+                            b,
+                            Se3 {
+                                r: mat3_mul(&q.q.transpose(), &x.r),
+                                p: q.q.tr_mul(&x.p),
+                            },
+                        ),
+                    },
+                }
+            })
             .collect();
         let is_chain = jm.iter().enumerate().all(|(i, j)| {
             if i == 0 {

@@ -55,7 +55,7 @@ pub fn coriolis_matrix<'d>(
     // Forward: world motion subspaces, velocities, İ-related terms.
     for (i, jm) in m.jm.iter().enumerate() {
         let o = &d.o_m_i[i];
-        let z = jm.axis.rotated(&o.r);
+        let z = jm.axis.rotated(&o.r) * jm.sign;
         let s = if jm.prismatic {
             Vector6::new(0.0, 0.0, 0.0, z.x, z.y, z.z)
         } else {
@@ -65,11 +65,10 @@ pub fn coriolis_matrix<'d>(
         let vp = if jm.parent == NO_PARENT {
             Vector6::zeros()
         } else {
-            d.pa[jm.parent]
+            d.v_world[jm.parent]
         };
         let v = vp + s * qd[i];
-        // velocities are kept in `pa` (scratch) for this kernel
-        d.pa[i] = v;
+        d.v_world[i] = v;
         let vx = motion_cross_matrix(&v);
         d.s_world[i] = s;
         d.sdot_world[i] = vx * s;

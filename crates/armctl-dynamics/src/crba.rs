@@ -1,15 +1,23 @@
 //! Composite-rigid-body algorithm for the joint-space inertia matrix M(q)
-//! (Featherstone 2008, Table 6.2), in body coordinates with 10-parameter
-//! inertias.
+//! (Featherstone 2008, Table 6.2), in body (internal-frame) coordinates
+//! with 10-parameter inertias.
+//!
+//! Why body coordinates: with canonical joints (`joint.rs`) moving a
+//! composite inertia or a force to the parent is a two-coordinate rotation
+//! and a shift, no pose chain is needed at all, and `Sᵀ F` is one entry of
+//! `F` — cheaper than the world-frame variant (one full rotation of every
+//! body inertia per call) on 6–9-joint arms.
 
 use nalgebra::DMatrix;
 
 use crate::data::{check_arg, check_data, Data};
 use crate::error::DynamicsError;
+use crate::joint::{with_joint, JointOps};
 use crate::model::{Model, NO_PARENT};
-use crate::spatial::BodyInertia;
 
 /// Mass matrix M(q) (CRBA), full symmetric, into `data.mass_matrix`.
+///
+/// Includes the armature on the diagonal (see [`Model::armature`]).
 pub fn crba<'d>(m: &Model, d: &'d mut Data, q: &[f64]) -> Result<&'d DMatrix<f64>, DynamicsError> {
     check_data(m, d)?;
     check_arg(m, "q", q)?;
@@ -20,16 +28,11 @@ pub fn crba<'d>(m: &Model, d: &'d mut Data, q: &[f64]) -> Result<&'d DMatrix<f64
 }
 
 pub(crate) fn crba_pass(m: &Model, d: &mut Data, q: &[f64]) {
-    // World-frame variant: composite inertias are then plain sums, and each
-    // off-diagonal entry is a 6-term dot product S_jᵀ (Ic_i S_i) instead of
-    // a force transform per ancestor (fewer flops on serial chains).
-    crate::kinematics::fk_pass(m, d, q);
-    for (i, jm) in m.jm.iter().enumerate() {
-        let o = &d.o_m_i[i];
-        d.ic[i] = BodyInertia::from_com_world(jm.mass, &jm.com, &jm.i_com, o);
-        d.s_w[i] = jm.s_world(o);
-    }
     let n = m.jm.len();
+    for (i, jm) in m.jm.iter().enumerate() {
+        d.x[i] = jm.xform(q[i], &mut d.xg[i]);
+        d.ic[i] = jm.inertia;
+    }
     // Entries between joints on different branches are zero (precomputed
     // list: for the Panda only the two finger joints).
     for &(i, j) in &m.branch_pairs {
@@ -40,17 +43,29 @@ pub(crate) fn crba_pass(m: &Model, d: &mut Data, q: &[f64]) {
         let jm = &m.jm[i];
         // ic[i] is complete: every child (index > i) has been folded in.
         let ic = d.ic[i];
-        let f = ic.mul_motion(&d.s_w[i]);
-        d.mass_matrix[(i, i)] = d.s_w[i].dot(&f) + m.armature[i];
+        let (mut f, mii, to_parent) = with_joint!(jm, &d.x[i], &d.xg[i], |j| {
+            let f = j.inertia_times_s(&ic);
+            (
+                f,
+                j.s_dot(&f),
+                (jm.parent != NO_PARENT).then(|| j.inertia_to_parent(&ic)),
+            )
+        });
+        d.mass_matrix[(i, i)] = mii + m.armature[i];
+        // M[i, j] for the ancestors j: F carried down the chain, one `Sⱼᵀ F`
+        // per ancestor.
+        let mut k = i;
         let mut j = jm.parent;
         while j != NO_PARENT {
-            let mij = d.s_w[j].dot(&f);
+            f = with_joint!(&m.jm[k], &d.x[k], &d.xg[k], |x| x.act_force(&f));
+            let mij = m.jm[j].s_dot(&f);
             d.mass_matrix[(i, j)] = mij;
             d.mass_matrix[(j, i)] = mij;
+            k = j;
             j = m.jm[j].parent;
         }
-        if jm.parent != NO_PARENT {
-            d.ic[jm.parent].add_assign(&ic);
+        if let Some(to_parent) = to_parent {
+            d.ic[jm.parent].add_assign(&to_parent);
         }
     }
 }

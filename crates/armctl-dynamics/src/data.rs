@@ -1,9 +1,11 @@
 //! [`Data`]: the preallocated workspace every kernel writes into, and the
 //! cheap input checks (length, finiteness) shared by the kernels.
 
-use nalgebra::{DMatrix, DVector, Isometry3, Matrix6, Matrix6xX, Vector6};
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Matrix6, Matrix6xX, Quaternion, Vector6};
 
+use crate::aba::ArtInertia;
 use crate::error::DynamicsError;
+use crate::joint::Xform;
 use crate::model::Model;
 use crate::spatial::{BodyInertia, Force, Motion, Se3};
 
@@ -38,24 +40,27 @@ pub struct Data {
     /// True if `forward_kinematics` ran last (poses live in `body_poses`),
     /// false if a matrix pass did (poses live in `o_m_i`).
     pub(crate) poses_in_quaternions: bool,
-    /// parentMbody(q) of the last kinematics pass.
-    pub(crate) li_m_i: Vec<Se3>,
-    /// worldMbody(q) of the last kinematics pass.
+    /// parent ← body transform (internal frames, see `joint.rs`) of the last pass.
+    pub(crate) x: Vec<Xform>,
+    /// Rotation matrices of the general-axis revolute joints (unused for the others).
+    pub(crate) xg: Vec<Matrix3<f64>>,
+    /// World pose of each body's internal frame, last matrix kinematics pass.
     pub(crate) o_m_i: Vec<Se3>,
+    /// World rotation of each body's internal frame, last `forward_kinematics`.
+    pub(crate) o_q: Vec<Quaternion<f64>>,
     pub(crate) v: Vec<Motion>,
     pub(crate) a: Vec<Motion>,
     pub(crate) f: Vec<Force>,
     pub(crate) ic: Vec<BodyInertia>,
-    /// World motion subspaces (CRBA).
-    pub(crate) s_w: Vec<Motion>,
     // ABA scratch
-    pub(crate) ia: Vec<Matrix6<f64>>,
-    pub(crate) pa: Vec<Vector6<f64>>,
-    pub(crate) u: Vec<Vector6<f64>>,
+    pub(crate) ia: Vec<ArtInertia>,
+    pub(crate) pa: Vec<Force>,
+    pub(crate) u: Vec<Force>,
     pub(crate) d_inv: Vec<f64>,
     pub(crate) uu: Vec<f64>,
     pub(crate) c: Vec<Motion>,
     // Coriolis-matrix scratch (world frame)
+    pub(crate) v_world: Vec<Vector6<f64>>,
     pub(crate) s_world: Vec<Vector6<f64>>,
     pub(crate) sdot_world: Vec<Vector6<f64>>,
     pub(crate) i_world: Vec<Matrix6<f64>>,
@@ -78,19 +83,21 @@ impl Data {
             jdot_qd: Vector6::zeros(),
             position_jacobian: nalgebra::Matrix3xX::zeros(n),
             poses_in_quaternions: false,
-            li_m_i: vec![Se3::IDENTITY; n],
+            x: vec![Xform::default(); n],
+            xg: vec![Matrix3::identity(); n],
             o_m_i: vec![Se3::IDENTITY; n],
+            o_q: vec![Quaternion::identity(); n],
             v: vec![Motion::ZERO; n],
             a: vec![Motion::ZERO; n],
             f: vec![Force::ZERO; n],
             ic: vec![BodyInertia::ZERO; n],
-            s_w: vec![Motion::ZERO; n],
-            ia: vec![Matrix6::zeros(); n],
-            pa: vec![Vector6::zeros(); n],
-            u: vec![Vector6::zeros(); n],
+            ia: vec![ArtInertia::default(); n],
+            pa: vec![Force::ZERO; n],
+            u: vec![Force::ZERO; n],
             d_inv: vec![0.0; n],
             uu: vec![0.0; n],
             c: vec![Motion::ZERO; n],
+            v_world: vec![Vector6::zeros(); n],
             s_world: vec![Vector6::zeros(); n],
             sdot_world: vec![Vector6::zeros(); n],
             i_world: vec![Matrix6::zeros(); n],
@@ -99,7 +106,7 @@ impl Data {
     }
 
     pub(crate) fn fits(&self, model: &Model) -> bool {
-        self.li_m_i.len() == model.nv()
+        self.x.len() == model.nv()
     }
 }
 
@@ -146,7 +153,7 @@ pub(crate) fn check_data(model: &Model, data: &Data) -> Result<(), DynamicsError
         Err(DynamicsError::DimensionMismatch {
             argument: "data",
             expected: model.nv(),
-            got: data.li_m_i.len(),
+            got: data.x.len(),
         })
     }
 }

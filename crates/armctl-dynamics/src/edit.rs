@@ -86,10 +86,8 @@ impl Model {
             *b = BodyInertia {
                 m: b.m * factor,
                 h: b.h * factor,
-                i: b.i * factor,
+                i: b.i.scaled(factor),
             };
-            jm.mass *= factor;
-            jm.i_com *= factor;
         }
         m.base_inertia = m.base_inertia.scaled(factor);
         Ok(m)
@@ -113,15 +111,11 @@ impl Model {
             ));
         }
         let mut m = self.clone();
+        // `place` is in the body's internal frame, as is the kernel inertia.
         let c = place.transform_point(&offset);
         let add = BodyInertia::from_com(mass, &c, &Matrix3::zeros());
         m.jm[body].inertia.add_assign(&add);
-        m.joints[body].inertia = Inertia::from_body(&m.jm[body].inertia);
-        let merged = m.joints[body].inertia;
-        let jm = &mut m.jm[body];
-        jm.mass = merged.mass;
-        jm.com = merged.com;
-        jm.i_com = merged.inertia_com;
+        m.joints[body].inertia = Inertia::from_body(&m.jm[body].model_inertia());
         Ok(m)
     }
 }

@@ -2,6 +2,7 @@
 
 use crate::data::{check_arg, check_data, Data};
 use crate::error::DynamicsError;
+use crate::joint::{with_joint, JointOps};
 use crate::kinematics::fk_pass;
 use crate::model::{Model, NO_PARENT};
 use crate::spatial::Motion;
@@ -13,14 +14,14 @@ pub fn kinetic_energy(m: &Model, d: &mut Data, q: &[f64], qd: &[f64]) -> Result<
     check_arg(m, "qd", qd)?;
     let mut e = 0.0;
     for (i, jm) in m.jm.iter().enumerate() {
-        let x = jm.local_transform(q[i]);
+        let x = jm.xform(q[i], &mut d.xg[i]);
         let vp = if jm.parent == NO_PARENT {
             Motion::ZERO
         } else {
             d.v[jm.parent]
         };
-        let v = x.act_inv_motion(&vp).add(&jm.s_times(qd[i]));
-        d.li_m_i[i] = x;
+        let v = with_joint!(jm, &x, &d.xg[i], |j| j.inv_motion(&vp).add(&j.s_times(qd[i])));
+        d.x[i] = x;
         d.v[i] = v;
         e += jm.inertia.kinetic_energy(&v) + 0.5 * m.armature[i] * qd[i] * qd[i];
     }

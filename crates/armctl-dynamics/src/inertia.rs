@@ -191,11 +191,11 @@ impl Inertia {
             return Inertia {
                 mass: 0.0,
                 com: Vector3::zeros(),
-                inertia_com: b.i,
+                inertia_com: b.i.to_matrix(),
             };
         }
         let c = b.h / b.m;
-        let ic = b.i - b.m * (Matrix3::identity() * c.dot(&c) - c * c.transpose());
+        let ic = b.i.to_matrix() - b.m * (Matrix3::identity() * c.dot(&c) - c * c.transpose());
         Inertia {
             mass: b.m,
             com: c,

@@ -1,21 +1,24 @@
 //! Forward kinematics, frame poses, frame Jacobians (world-aligned and
 //! local, 6×n and 3×n position-only) and the acceleration bias J̇q̇.
 
-use nalgebra::{Isometry3, Matrix3xX, Matrix6xX, Vector3, Vector6};
+use nalgebra::{Isometry3, Matrix3xX, Matrix6xX, Quaternion, UnitQuaternion, Vector3, Vector6};
 
 use crate::data::{check_arg, check_data, check_result, Data, ReferenceFrame};
 use crate::error::DynamicsError;
+use crate::joint::{quat_mul, with_joint, JointOps};
 use crate::model::{FrameId, Model, NO_PARENT};
 use crate::spatial::{Motion, Se3};
 
-/// Fills `li_m_i` and `o_m_i` for `q` (inputs already checked).
+/// Fills `o_m_i` (internal-frame world poses) for `q` (inputs already checked).
 #[inline]
 pub(crate) fn fk_pass(m: &Model, d: &mut Data, q: &[f64]) {
     for (i, (jm, qi)) in m.jm.iter().zip(q).enumerate() {
+        let x = jm.xform(*qi, &mut d.xg[i]);
         d.o_m_i[i] = if jm.parent == NO_PARENT {
-            jm.local_transform(*qi)
+            with_joint!(jm, &x, &d.xg[i], |j| j.to_se3())
         } else {
-            jm.world_transform(&d.o_m_i[jm.parent], *qi)
+            let op = d.o_m_i[jm.parent];
+            with_joint!(jm, &x, &d.xg[i], |j| j.world(&op))
         };
     }
     d.poses_in_quaternions = false;
@@ -28,12 +31,13 @@ pub(crate) fn frame_world(m: &Model, d: &Data, frame: FrameId) -> Se3 {
     if *body == NO_PARENT {
         *place
     } else if d.poses_in_quaternions {
+        // Model-frame body pose with the model-frame placement.
         let b = &d.body_poses[*body];
         Se3 {
             r: *b.rotation.to_rotation_matrix().matrix(),
             p: b.translation.vector,
         }
-        .compose(place)
+        .compose(&Se3::from_isometry(&m.frames[frame].placement))
     } else {
         d.o_m_i[*body].compose(place)
     }
@@ -57,12 +61,19 @@ pub fn forward_kinematics(m: &Model, d: &mut Data, q: &[f64]) -> Result<(), Dyna
     // poses are left stale and flagged; `frame_pose` reads whichever is current.
     for (i, (jm, qi)) in m.jm.iter().zip(q).enumerate() {
         let (rw, pw) = if jm.parent == NO_PARENT {
-            jm.world_quaternion(&nalgebra::UnitQuaternion::identity(), &Vector3::zeros(), *qi)
+            jm.world_quaternion(&Quaternion::identity(), &Vector3::zeros(), *qi)
         } else {
-            let parent = &d.body_poses[jm.parent];
-            jm.world_quaternion(&parent.rotation, &parent.translation.vector, *qi)
+            let pp = d.body_poses[jm.parent].translation.vector;
+            jm.world_quaternion(&d.o_q[jm.parent], &pp, *qi)
         };
-        d.body_poses[i] = Isometry3::from_parts(pw.into(), rw);
+        d.o_q[i] = rw;
+        // The public pose is the model frame's (internal frame · Qᵀ); the
+        // origins coincide.
+        let model_q = match &jm.frame_rot {
+            None => rw,
+            Some(f) => quat_mul(&rw, f.qt.quaternion()),
+        };
+        d.body_poses[i] = Isometry3::from_parts(pw.into(), UnitQuaternion::new_unchecked(model_q));
     }
     d.poses_in_quaternions = true;
     Ok(())
@@ -106,7 +117,7 @@ fn fill_jacobian_world(m: &Model, d: &mut Data, frame: FrameId, of_p: &Vector3<f
     while j != NO_PARENT {
         let jm = &m.jm[j];
         let o = &d.o_m_i[j];
-        let z = jm.axis.rotated(&o.r);
+        let z = jm.axis.rotated(&o.r) * jm.sign;
         let Some(col) = jac.get_mut(6 * j..6 * j + 6) else {
             break; // unreachable: joint indices are < nv
         };
@@ -172,7 +183,7 @@ pub fn frame_position_jacobian<'d>(
     while j != NO_PARENT {
         let jm = &m.jm[j];
         let o = &d.o_m_i[j];
-        let z = jm.axis.rotated(&o.r);
+        let z = jm.axis.rotated(&o.r) * jm.sign;
         let col = if jm.prismatic { z } else { z.cross(&(of.p - o.p)) };
         d.position_jacobian.column_mut(j).copy_from(&col);
         j = jm.parent;
@@ -211,15 +222,17 @@ pub fn jacobian_dot_times_qd<'d>(
     check_frame(m, frame)?;
     fk_pass(m, d, q);
     for (i, jm) in m.jm.iter().enumerate() {
-        d.li_m_i[i] = jm.local_transform(q[i]);
-        let x = &d.li_m_i[i];
+        let x = jm.xform(q[i], &mut d.xg[i]);
+        d.x[i] = x;
         let (vp, ap) = if jm.parent == NO_PARENT {
             (Motion::ZERO, Motion::ZERO)
         } else {
             (d.v[jm.parent], d.a[jm.parent])
         };
-        let v = x.act_inv_motion(&vp).add(&jm.s_times(qd[i]));
-        let a = x.act_inv_motion(&ap).add(&jm.cross_s(&v, qd[i]));
+        let (v, a) = with_joint!(jm, &x, &d.xg[i], |j| {
+            let v = j.inv_motion(&vp).add(&j.s_times(qd[i]));
+            (v, j.inv_motion(&ap).add(&j.cross_s(&v, qd[i])))
+        });
         d.v[i] = v;
         d.a[i] = a;
     }

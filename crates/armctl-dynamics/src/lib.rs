@@ -25,6 +25,7 @@
 
 mod aba;
 mod builder;
+mod canonical;
 mod coriolis;
 mod crba;
 mod data;
@@ -33,6 +34,7 @@ mod edit;
 mod energy;
 mod error;
 mod inertia;
+mod joint;
 mod kinematics;
 mod model;
 mod rnea;

@@ -6,9 +6,10 @@ use nalgebra::{DVector, Vector3, Vector6};
 
 use crate::data::{check_arg, check_data, check_result, Data};
 use crate::error::DynamicsError;
+use crate::joint::{with_joint, JointOps};
 use crate::kinematics::{check_frame, frame_world};
 use crate::model::{FrameId, Model, NO_PARENT};
-use crate::spatial::{Force, Motion};
+use crate::spatial::{BodyInertia, Force, Motion};
 
 /// Which output field a pass writes.
 #[derive(Clone, Copy)]
@@ -16,6 +17,36 @@ enum Out {
     Tau,
     Gravity,
     Coriolis,
+}
+
+/// One joint of the forward recursion: body velocity, acceleration and
+/// the force `I a + v ×* I v` that produces them.
+#[inline(always)]
+fn forward<J: JointOps>(
+    j: &J,
+    inertia: &BodyInertia,
+    vp: &Motion,
+    ap: &Motion,
+    qd: Option<f64>,
+    qdd: Option<f64>,
+) -> (Motion, Motion, Force) {
+    let mut a = j.inv_motion(ap);
+    let v = match qd {
+        Some(qd) => {
+            let v = j.inv_motion(vp).add(&j.s_times(qd));
+            a = a.add(&j.cross_s(&v, qd));
+            v
+        }
+        None => Motion::ZERO,
+    };
+    if let Some(qdd) = qdd {
+        a = a.add(&j.s_times(qdd));
+    }
+    let mut f = inertia.mul_motion(&a);
+    if qd.is_some() {
+        f.add_assign(&v.cross_force(&inertia.mul_motion(&v)));
+    }
+    (v, a, f)
 }
 
 /// Forward then backward recursion; body forces end in `d.f`, joint forces
@@ -38,32 +69,25 @@ fn rnea_pass(
         v: if grav { -m.gravity } else { Vector3::zeros() },
     };
     for (i, jm) in m.jm.iter().enumerate() {
-        let x = jm.local_transform(q[i]);
-        d.li_m_i[i] = x;
+        let x = jm.xform(q[i], &mut d.xg[i]);
+        d.x[i] = x;
         let (vp, ap) = if jm.parent == NO_PARENT {
             (Motion::ZERO, a0)
         } else {
             (d.v[jm.parent], d.a[jm.parent])
         };
-        let mut a = x.act_inv_motion(&ap);
-        let v = match qd {
-            Some(qd) => {
-                let v = x.act_inv_motion(&vp).add(&jm.s_times(qd[i]));
-                a = a.add(&jm.cross_s(&v, qd[i]));
-                v
-            }
-            None => Motion::ZERO,
-        };
-        if let Some(qdd) = qdd {
-            a = a.add(&jm.s_times(qdd[i]));
-        }
+        let qdi = qd.map(|qd| qd[i]);
+        let qddi = qdd.map(|qdd| qdd[i]);
+        let (v, a, f) = with_joint!(jm, &x, &d.xg[i], |j| forward(
+            &j,
+            &jm.inertia,
+            &vp,
+            &ap,
+            qdi,
+            qddi
+        ));
         d.v[i] = v;
         d.a[i] = a;
-        let inertia = &jm.inertia;
-        let mut f = inertia.mul_motion(&a);
-        if qd.is_some() {
-            f.add_assign(&v.cross_force(&inertia.mul_motion(&v)));
-        }
         d.f[i] = f;
     }
     if let Some((body, fe)) = ext {
@@ -83,7 +107,7 @@ fn rnea_pass(
             None => jm.s_dot(&fi),
         };
         if jm.parent != NO_PARENT {
-            let fp = d.li_m_i[i].act_force(&fi);
+            let fp = with_joint!(jm, &d.x[i], &d.xg[i], |j| j.act_force(&fi));
             d.f[jm.parent].add_assign(&fp);
         }
     }

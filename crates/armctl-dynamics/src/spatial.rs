@@ -98,6 +98,7 @@ impl Motion {
         }
     }
 
+    #[cfg(test)]
     pub fn to_vector6(self) -> Vector6<f64> {
         Vector6::new(self.w.x, self.w.y, self.w.z, self.v.x, self.v.y, self.v.z)
     }
@@ -129,15 +130,9 @@ impl Force {
         self.f -= o.f;
     }
 
+    #[cfg(test)]
     pub fn to_vector6(self) -> Vector6<f64> {
         Vector6::new(self.n.x, self.n.y, self.n.z, self.f.x, self.f.y, self.f.z)
-    }
-
-    pub fn from_vector6(x: &Vector6<f64>) -> Force {
-        Force {
-            n: Vector3::new(x[0], x[1], x[2]),
-            f: Vector3::new(x[3], x[4], x[5]),
-        }
     }
 }
 
@@ -212,7 +207,7 @@ impl Se3 {
     }
 
     /// Force in frame b → same force in frame a (`Xᵀ` of the motion map a → b).
-    #[inline(always)]
+    #[cfg(test)]
     pub fn act_force(&self, f: &Force) -> Force {
         let ff = self.r * f.f;
         Force {
@@ -245,13 +240,82 @@ impl Se3 {
     }
 }
 
+/// A symmetric 3×3 matrix stored as its six distinct entries
+/// `[xx, yy, zz, xy, xz, yz]` (rotational inertias and the symmetric blocks
+/// of articulated inertias).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct Sym3(pub [f64; 6]);
+
+/// Position of entry (a, b) in [`Sym3`]'s array.
+#[inline(always)]
+pub(crate) const fn sym_ix(a: usize, b: usize) -> usize {
+    if a == b {
+        a
+    } else {
+        a + b + 2
+    }
+}
+
+impl Sym3 {
+    pub const ZERO: Sym3 = Sym3([0.0; 6]);
+
+    /// Entry (a, b).
+    #[inline(always)]
+    pub fn at(&self, a: usize, b: usize) -> f64 {
+        self.0[sym_ix(a, b)]
+    }
+
+    /// The upper triangle of `m` (which must be symmetric up to rounding).
+    pub fn from_matrix(m: &Matrix3<f64>) -> Sym3 {
+        Sym3([m[(0, 0)], m[(1, 1)], m[(2, 2)], m[(0, 1)], m[(0, 2)], m[(1, 2)]])
+    }
+
+    pub fn to_matrix(self) -> Matrix3<f64> {
+        let [xx, yy, zz, xy, xz, yz] = self.0;
+        Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
+    }
+
+    /// `A v`.
+    #[inline(always)]
+    pub fn mul_vec(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        let [xx, yy, zz, xy, xz, yz] = self.0;
+        Vector3::new(
+            xx * v.x + xy * v.y + xz * v.z,
+            xy * v.x + yy * v.y + yz * v.z,
+            xz * v.x + yz * v.y + zz * v.z,
+        )
+    }
+
+    #[inline(always)]
+    pub fn add(&self, o: &Sym3) -> Sym3 {
+        Sym3(std::array::from_fn(|k| self.0[k] + o.0[k]))
+    }
+
+    #[inline(always)]
+    pub fn scaled(&self, f: f64) -> Sym3 {
+        Sym3(self.0.map(|x| x * f))
+    }
+
+    pub fn trace(&self) -> f64 {
+        self.0[0] + self.0[1] + self.0[2]
+    }
+
+    /// `R A Rᵀ` for a general rotation `r`.
+    #[inline(always)]
+    pub fn rotated(&self, r: &Matrix3<f64>) -> Sym3 {
+        let a = mat3_mul(r, &self.to_matrix());
+        let e = |i: usize, j: usize| a[(i, 0)] * r[(j, 0)] + a[(i, 1)] * r[(j, 1)] + a[(i, 2)] * r[(j, 2)];
+        Sym3([e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(0, 2), e(1, 2)])
+    }
+}
+
 /// Rigid-body inertia about a frame origin: mass `m`, first moment
 /// `h = m c`, rotational inertia `i` about the origin.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct BodyInertia {
     pub m: f64,
     pub h: Vector3<f64>,
-    pub i: Matrix3<f64>,
+    pub i: Sym3,
 }
 
 impl Default for BodyInertia {
@@ -264,53 +328,25 @@ impl BodyInertia {
     pub const ZERO: BodyInertia = BodyInertia {
         m: 0.0,
         h: Vector3::new(0.0, 0.0, 0.0),
-        i: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        i: Sym3::ZERO,
     };
 
     /// From mass, centre of mass and inertia about the centre of mass
     /// (parallel-axis theorem).
     pub fn from_com(m: f64, c: &Vector3<f64>, i_com: &Matrix3<f64>) -> BodyInertia {
         let i = i_com + m * (Matrix3::identity() * c.dot(c) - c * c.transpose());
-        BodyInertia { m, h: m * c, i }
-    }
-
-    /// World-frame inertia about the world origin from the body's mass,
-    /// centre of mass and inertia about it (body frame), given `o = worldMbody`.
-    /// Cheaper than `transform_to_parent`: one symmetric rotation R Ic Rᵀ.
-    #[inline(always)]
-    pub fn from_com_world(m: f64, com: &Vector3<f64>, i_com: &Matrix3<f64>, o: &Se3) -> BodyInertia {
-        let c = o.transform_point(com);
-        let a = o.r * i_com;
-        let r = &o.r;
-        // symmetric product a rᵀ: six distinct entries
-        let e00 = a.row(0).dot(&r.row(0));
-        let e01 = a.row(0).dot(&r.row(1));
-        let e02 = a.row(0).dot(&r.row(2));
-        let e11 = a.row(1).dot(&r.row(1));
-        let e12 = a.row(1).dot(&r.row(2));
-        let e22 = a.row(2).dot(&r.row(2));
-        let mc = m * c;
-        let (xx, yy, zz) = (mc.x * c.x, mc.y * c.y, mc.z * c.z);
-        let (xy, xz, yz) = (mc.x * c.y, mc.x * c.z, mc.y * c.z);
-        let i = Matrix3::new(
-            e00 + yy + zz,
-            e01 - xy,
-            e02 - xz,
-            e01 - xy,
-            e11 + xx + zz,
-            e12 - yz,
-            e02 - xz,
-            e12 - yz,
-            e22 + xx + yy,
-        );
-        BodyInertia { m, h: mc, i }
+        BodyInertia {
+            m,
+            h: m * c,
+            i: Sym3::from_matrix(&i),
+        }
     }
 
     /// `I v` (spatial inertia times motion).
     #[inline(always)]
     pub fn mul_motion(&self, v: &Motion) -> Force {
         Force {
-            n: self.i * v.w + self.h.cross(&v.v),
+            n: self.i.mul_vec(&v.w) + self.h.cross(&v.v),
             f: self.m * v.v - self.h.cross(&v.w),
         }
     }
@@ -319,26 +355,31 @@ impl BodyInertia {
     pub fn add_assign(&mut self, o: &BodyInertia) {
         self.m += o.m;
         self.h += o.h;
-        self.i += o.i;
+        self.i = self.i.add(&o.i);
+    }
+
+    /// The same body with its origin moved: `self` is expressed in a frame
+    /// whose origin sits at `p` in the target frame (same axes).
+    #[inline(always)]
+    pub fn translated(&self, p: &Vector3<f64>) -> BodyInertia {
+        let h2 = self.h + self.m * p;
+        let d = p.dot(&(self.h + h2));
+        BodyInertia {
+            m: self.m,
+            h: h2,
+            i: shift_sym(&self.i, d, p, &self.h, &h2),
+        }
     }
 
     /// The same inertia expressed in frame a, given `x = aMb` and `self` in b.
     #[inline(always)]
     pub fn transform_to_parent(&self, x: &Se3) -> BodyInertia {
-        let h = x.r * self.h;
-        let p = &x.p;
-        let rir = x.r * self.i * x.r.transpose();
-        let hp = h.dot(p);
-        let pp = p.dot(p);
-        let i = rir + Matrix3::identity() * (2.0 * hp + self.m * pp)
-            - h * p.transpose()
-            - p * h.transpose()
-            - self.m * (p * p.transpose());
         BodyInertia {
             m: self.m,
-            h: h + self.m * p,
-            i,
+            h: mat3_vec(&x.r, &self.h),
+            i: self.i.rotated(&x.r),
         }
+        .translated(&x.p)
     }
 
     /// Kinetic energy ½ vᵀ I v.
@@ -347,17 +388,35 @@ impl BodyInertia {
         0.5 * v.dot(&self.mul_motion(v))
     }
 
-    /// Full 6×6 matrix `[[I, ĥ], [ĥᵀ, m 1]]` (ABA articulated inertias start here).
+    /// Full 6×6 matrix `[[I, ĥ], [ĥᵀ, m 1]]`.
     pub fn to_matrix6(self) -> Matrix6<f64> {
         let mut x = Matrix6::zeros();
         let hh = skew(&self.h);
-        x.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.i);
+        x.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.i.to_matrix());
         x.fixed_view_mut::<3, 3>(0, 3).copy_from(&hh);
         x.fixed_view_mut::<3, 3>(3, 0).copy_from(&hh.transpose());
         x.fixed_view_mut::<3, 3>(3, 3)
             .copy_from(&(Matrix3::identity() * self.m));
         x
     }
+}
+
+/// Parallel-axis shift of a rotational inertia about a body-frame origin to
+/// the origin of a frame in which that origin sits at `p` (same axes), with
+/// `h` the old and `h2 = h + m p` the new first moment and `d = p·(h + h2)`:
+/// `I' = I + (2 p·h + m p·p) 1 − (h pᵀ + p hᵀ) − m p pᵀ = I + d 1 − (p h2ᵀ + h pᵀ)`
+/// (the last bracket is symmetric: it equals `p hᵀ + h pᵀ + m p pᵀ`).
+#[inline(always)]
+pub(crate) fn shift_sym(i: &Sym3, d: f64, p: &Vector3<f64>, h: &Vector3<f64>, h2: &Vector3<f64>) -> Sym3 {
+    let [xx, yy, zz, xy, xz, yz] = i.0;
+    Sym3([
+        xx + d - (p.x * h2.x + h.x * p.x),
+        yy + d - (p.y * h2.y + h.y * p.y),
+        zz + d - (p.z * h2.z + h.z * p.z),
+        xy - (p.x * h2.y + h.x * p.y),
+        xz - (p.x * h2.z + h.x * p.z),
+        yz - (p.y * h2.z + h.y * p.z),
+    ])
 }
 
 #[cfg(test)]

@@ -44,12 +44,18 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     let hz = 0.5 * z;
     let w = 1.0 - hz;
     let c = w + (((1.0 - w) - hz) + cr);
-    match (k as i64) & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    // Quadrant selection without a branch: the quadrant of a random joint
+    // angle is unpredictable, and a mispredicted jump costs more than the
+    // polynomials. Odd quadrants swap sine and cosine; the sign bits follow
+    // sin: − in quadrants 2, 3; cos: − in quadrants 1, 2.
+    let n = k as i64 as u64;
+    let swap = (n & 1).wrapping_neg();
+    let (sb, cb) = (s.to_bits(), c.to_bits());
+    let sin = (sb & !swap) | (cb & swap);
+    let cos = (cb & !swap) | (sb & swap);
+    let sin_sign = (n & 2) << 62;
+    let cos_sign = (n.wrapping_add(1) & 2) << 62;
+    (f64::from_bits(sin ^ sin_sign), f64::from_bits(cos ^ cos_sign))
 }
 
 #[cfg(test)]

@@ -223,3 +223,52 @@ proptest! {
         prop_assert!(err(&tw, &expect) < 1e-11, "{}", m.name());
     }
 }
+
+/// The public body poses of `forward_kinematics` (quaternion path, in each
+/// body's model frame) and every frame's pose from the matrix path (after
+/// `frame_jacobian`) agree with the model's own joint data composed by hand:
+/// world ← parent · placement · joint(q).
+#[test]
+fn body_and_frame_poses_match_the_model_joint_by_joint() {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+    for model in robots() {
+        let mut d = model.data();
+        let n = model.nv();
+        for seed in 0..4 {
+            let q: Vec<f64> = (0..n)
+                .map(|i| ((i * 7 + seed * 3) % 11) as f64 * 0.5 - 2.5)
+                .collect();
+            let mut want: Vec<Isometry3<f64>> = Vec::with_capacity(n);
+            for (i, j) in model.joints().iter().enumerate() {
+                let motion = if j.joint_type.is_prismatic() {
+                    Isometry3::from_parts(
+                        Translation3::from(j.joint_type.axis().into_inner() * q[i]),
+                        UnitQuaternion::identity(),
+                    )
+                } else {
+                    Isometry3::from_parts(
+                        Translation3::identity(),
+                        UnitQuaternion::from_axis_angle(&j.joint_type.axis(), q[i]),
+                    )
+                };
+                let parent = j.parent.map_or(Isometry3::identity(), |p| want[p]);
+                want.push(parent * j.placement * motion);
+            }
+            forward_kinematics(model, &mut d, &q).unwrap();
+            for (i, w) in want.iter().enumerate() {
+                let got = d.body_poses[i];
+                let e = (got.to_homogeneous() - w.to_homogeneous()).abs().max();
+                assert!(e < 1e-12, "{} body {i}: {e:e}", model.name());
+            }
+            frame_jacobian(model, &mut d, &q, model.tip(), ReferenceFrame::WorldAligned).unwrap();
+            for (id, f) in model.frames().iter().enumerate() {
+                let body = f.parent.map_or(Isometry3::identity(), |b| want[b]);
+                let e = (frame_pose(model, &d, id).unwrap().to_homogeneous()
+                    - (body * f.placement).to_homogeneous())
+                .abs()
+                .max();
+                assert!(e < 1e-12, "{} frame {}: {e:e}", model.name(), f.name);
+            }
+        }
+    }
+}
