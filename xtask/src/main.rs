@@ -1,6 +1,7 @@
 //! `cargo xtask`: project automation. Parses arguments, runs, sets the exit
 //! status; everything else is in the library.
 
+mod bench;
 mod fuzz;
 
 use std::path::PathBuf;
@@ -14,6 +15,7 @@ USAGE:
     cargo xtask list
     cargo xtask gains
     cargo xtask fuzz [--seconds N] [--target T]... [--update-corpus]
+    cargo xtask bench [--quick] [--rounds N] [--filter TEXT] [--no-peers] [--native] [--out DIR]
 
 reproduce  runs both papers' experiments and writes REPORT.md, summary.json,
            figures/ and logs/ to DIR (default target/reproduce). Exit status 1
@@ -21,7 +23,10 @@ reproduce  runs both papers' experiments and writes REPORT.md, summary.json,
            reported as FAIL, not an error); 2 on bad usage or unwritable output.
 list       prints the experiment ids.
 gains      prints the scenario gains by the rules of xtask/src/gains.rs.
-fuzz       runs the AFL++ fuzz targets of crates/armctl-fuzz (docs/fuzzing.md).";
+fuzz       runs the AFL++ fuzz targets of crates/armctl-fuzz (docs/fuzzing.md).
+bench      runs every criterion benchmark against the peers (Pinocchio, MuJoCo)
+           measured in the same run; writes target/bench/REPORT.md and
+           summary.json (docs/performance.md).";
 
 fn parse(args: &[String]) -> Result<xtask::Options, String> {
     let mut opts = xtask::Options::new();
@@ -76,6 +81,7 @@ fn main() -> ExitCode {
             }
         },
         Some("fuzz") => fuzz::main(&args[1..]),
+        Some("bench") => bench::main(&args[1..]),
         Some("list") => {
             for id in xtask::experiment_ids() {
                 println!("{id}");

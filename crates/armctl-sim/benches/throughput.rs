@@ -16,16 +16,9 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::DVector;
 use std::hint::black_box;
 
-fn ur5_path() -> String {
-    concat!(env!("CARGO_MANIFEST_DIR"), "/../armctl-dynamics/urdf/ur5.urdf").to_string()
-}
-
 fn closed_loop(c: &mut Criterion) {
     let q_target = [0.3, -0.4, 0.5, 0.2, 0.3, -0.2];
-    for (name, model) in [
-        ("puma560", robots::puma560()),
-        ("ur5", Model::from_urdf_file(ur5_path()).unwrap()),
-    ] {
+    for (name, model) in [("puma560", robots::puma560()), ("ur5", robots::ur5())] {
         // computed torque (kp 100, kv 20) at 16 ms on the free arm, RK4 at
         // 2.5 ms, a 1 s rest-to-rest quintic from zero to `q_target`
         let n = model.nv();
@@ -64,10 +57,7 @@ fn step_overhead(c: &mut Criterion) {
     // 4 ABA calls at each of the 100 states that trajectory visits (same
     // states, same work for the kernel; the difference is the plant's own).
     const STEPS: usize = 100;
-    for (name, model) in [
-        ("puma560", robots::puma560()),
-        ("ur5", Model::from_urdf_file(ur5_path()).unwrap()),
-    ] {
+    for (name, model) in [("puma560", robots::puma560()), ("ur5", robots::ur5())] {
         let n = model.nv();
         let q0: Vec<f64> = (0..n).map(|i| 0.3 + 0.1 * i as f64).collect();
         let qd0: Vec<f64> = (0..n).map(|i| 0.2 - 0.05 * i as f64).collect();
