@@ -264,9 +264,13 @@ impl ModelBuilder {
                 }
             }
         }
+        let descendants = (0..n)
+            .map(|j| (j + 1..n).filter(|&i| ancestor(j, i)).collect())
+            .collect();
         let mut model = Model {
             armature: vec![0.0; n],
             branch_pairs,
+            descendants,
             name: self.name,
             gravity: self.gravity,
             joints,

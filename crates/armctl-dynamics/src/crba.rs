@@ -33,37 +33,45 @@ pub(crate) fn crba_pass(m: &Model, d: &mut Data, q: &[f64]) {
         d.x[i] = jm.xform(q[i], &mut d.xg[i]);
         d.ic[i] = jm.inertia;
     }
+    let mm = d.mass_matrix.as_mut_slice();
     // Entries between joints on different branches are zero (precomputed
     // list: for the Panda only the two finger joints).
     for &(i, j) in &m.branch_pairs {
-        d.mass_matrix[(i, j)] = 0.0;
-        d.mass_matrix[(j, i)] = 0.0;
+        mm[i + j * n] = 0.0;
+        mm[j + i * n] = 0.0;
     }
+    // Pinocchio's column form: `fc[k]` holds `I_c(k) S_k` for every joint k
+    // already processed, moved up to the frame of the joint at hand. At
+    // joint i, row i of M is `S_iᵀ fc[k]` over i's descendants k, then i's
+    // transform moves those columns (and its own) to the parent. The
+    // transforms are those of the ancestor-walk form, in the same order
+    // (so M is bit-identical), but the joint kind is dispatched once per
+    // joint instead of once per (joint, ancestor) pair, and the columns
+    // are contiguous.
     for i in (0..n).rev() {
         let jm = &m.jm[i];
         // ic[i] is complete: every child (index > i) has been folded in.
         let ic = d.ic[i];
-        let (mut f, mii, to_parent) = with_joint!(jm, &d.x[i], &d.xg[i], |j| {
+        let desc = &m.descendants[i];
+        let fc = &mut d.fc;
+        let to_parent = with_joint!(jm, &d.x[i], &d.xg[i], |j| {
             let f = j.inertia_times_s(&ic);
-            (
-                f,
-                j.s_dot(&f),
-                (jm.parent != NO_PARENT).then(|| j.inertia_to_parent(&ic)),
-            )
+            mm[i + i * n] = j.s_dot(&f) + m.armature[i];
+            for &k in desc {
+                let mik = j.s_dot(&fc[k]);
+                mm[i + k * n] = mik;
+                mm[k + i * n] = mik;
+            }
+            if jm.parent == NO_PARENT {
+                None
+            } else {
+                fc[i] = j.act_force(&f);
+                for &k in desc {
+                    fc[k] = j.act_force(&fc[k]);
+                }
+                Some(j.inertia_to_parent(&ic))
+            }
         });
-        d.mass_matrix[(i, i)] = mii + m.armature[i];
-        // M[i, j] for the ancestors j: F carried down the chain, one `Sⱼᵀ F`
-        // per ancestor.
-        let mut k = i;
-        let mut j = jm.parent;
-        while j != NO_PARENT {
-            f = with_joint!(&m.jm[k], &d.x[k], &d.xg[k], |x| x.act_force(&f));
-            let mij = m.jm[j].s_dot(&f);
-            d.mass_matrix[(i, j)] = mij;
-            d.mass_matrix[(j, i)] = mij;
-            k = j;
-            j = m.jm[j].parent;
-        }
         if let Some(to_parent) = to_parent {
             d.ic[jm.parent].add_assign(&to_parent);
         }

@@ -52,6 +52,9 @@ pub struct Data {
     pub(crate) a: Vec<Motion>,
     pub(crate) f: Vec<Force>,
     pub(crate) ic: Vec<BodyInertia>,
+    /// CRBA: column j of the composite-force block (`I_c S_j`), in the
+    /// frame of the joint being processed.
+    pub(crate) fc: Vec<Force>,
     // ABA scratch
     pub(crate) ia: Vec<ArtInertia>,
     pub(crate) pa: Vec<Force>,
@@ -91,6 +94,7 @@ impl Data {
             a: vec![Motion::ZERO; n],
             f: vec![Force::ZERO; n],
             ic: vec![BodyInertia::ZERO; n],
+            fc: vec![Force::ZERO; n],
             ia: vec![ArtInertia::default(); n],
             pa: vec![Force::ZERO; n],
             u: vec![Force::ZERO; n],

@@ -130,6 +130,9 @@ pub struct Model {
     pub(crate) base_inertia: Inertia,
     /// Joint pairs (i > j) on different branches: zero entries of M(q).
     pub(crate) branch_pairs: Vec<(usize, usize)>,
+    /// Per joint, its proper descendants (the joints it moves), in index
+    /// order: the columns CRBA carries through its transform.
+    pub(crate) descendants: Vec<Vec<usize>>,
     /// True if joint i's parent is i − 1 for all i (a serial chain).
     pub(crate) is_chain: bool,
     /// Reflected rotor inertia per velocity coordinate (kg m² or kg).
