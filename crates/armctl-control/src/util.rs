@@ -127,14 +127,20 @@ pub(crate) fn model_error(t: f64) -> impl Fn(DynamicsError) -> ControlError {
 
 /// In-place lower Cholesky factor of the leading `n×n` block of `a`
 /// (upper triangle left untouched). Returns false when the block is not
-/// numerically positive definite. Allocation-free.
+/// numerically positive definite: a pivot at or below `8 n ε` times its
+/// diagonal entry is rounding noise (a rank-deficient matrix factored in
+/// floating point leaves pivots of that size of either sign, so testing
+/// `≤ 0` alone would accept or reject an exactly singular J M⁻¹ Jᵀ
+/// depending on the last bit of the kinematics). Allocation-free.
 pub(crate) fn cholesky_in_place(a: &mut DMatrix<f64>, n: usize) -> bool {
+    let noise = 8.0 * n as f64 * f64::EPSILON;
     for j in 0..n {
-        let mut d = a[(j, j)];
+        let diag = a[(j, j)];
+        let mut d = diag;
         for k in 0..j {
             d -= a[(j, k)] * a[(j, k)];
         }
-        if d.is_nan() || d <= 0.0 || d.is_infinite() {
+        if d.is_nan() || d <= noise * diag.abs() || d.is_infinite() {
             return false;
         }
         let d = d.sqrt();
