@@ -149,9 +149,12 @@ fn mass_diagonal(model: &Model, q: &[f64]) -> Vec<f64> {
 fn smallest_singular_value_of_position_jacobian(model: &Model, q: &[f64]) -> f64 {
     let mut d = model.data();
     let j = dynamics::frame_jacobian(model, &mut d, q, model.tip(), ReferenceFrame::WorldAligned).unwrap();
+    // From the SVD of J_p itself (accurate to ~ε·σ_max), not √λ_min(J_p J_pᵀ):
+    // squaring puts the noise floor at ~√ε·σ_max ≈ 1e-8, above the 1e-9 a
+    // singular arm is checked against, so the sign of a rounding-level
+    // eigenvalue decided the test.
     let jp = j.fixed_rows::<3>(0).into_owned();
-    let jjt = &jp * jp.transpose();
-    jjt.symmetric_eigenvalues().min().max(0.0).sqrt()
+    jp.svd(false, false).singular_values.min()
 }
 
 #[derive(Debug, Clone)]
