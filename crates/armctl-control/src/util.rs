@@ -1,8 +1,9 @@
 //! Shared checks and small allocation-free dense kernels used by every
 //! controller (gain validation, measurement checks, an in-place Cholesky).
 
-use crate::interface::{ControlError, Measurement};
+use crate::interface::{ControlError, Measurement, Reference, ReferenceKind};
 use armctl_dynamics::{DynamicsError, FrameId, Model};
+use armctl_trajectory::JointSample;
 use nalgebra::DMatrix;
 
 /// A gain that must be finite and ≥ 0.
@@ -109,6 +110,42 @@ pub(crate) fn check_command(command: &[f64], n: usize) -> Result<(), ControlErro
     Ok(())
 }
 
+/// Runs a controller's step and, if it fails, zeroes `command`: whatever
+/// the law had written (a NaN from a NaN target, half a command before a
+/// model error) never reaches a caller that applies the buffer anyway.
+#[inline]
+pub(crate) fn zeroed_on_error(
+    command: &mut [f64],
+    step: impl FnOnce(&mut [f64]) -> Result<(), ControlError>,
+) -> Result<(), ControlError> {
+    let result = step(command);
+    if result.is_err() {
+        command.fill(0.0);
+    }
+    result
+}
+
+/// The joint part of `reference`, each vector of length `n`.
+pub(crate) fn joint_reference(reference: &Reference, n: usize) -> Result<&JointSample, ControlError> {
+    let s = reference.joint.as_ref().ok_or(ControlError::MissingReference {
+        needed: ReferenceKind::Joint,
+    })?;
+    for (what, len) in [
+        ("reference.q", s.q.len()),
+        ("reference.qd", s.qd.len()),
+        ("reference.qdd", s.qdd.len()),
+    ] {
+        if len != n {
+            return Err(ControlError::DimensionMismatch {
+                what: what.to_string(),
+                expected: n,
+                got: len,
+            });
+        }
+    }
+    Ok(s)
+}
+
 /// Every entry finite, else a typed error naming the first bad joint.
 pub(crate) fn check_finite_command(t: f64, command: &[f64]) -> Result<(), ControlError> {
     match command.iter().position(|v| !v.is_finite()) {
@@ -117,12 +154,9 @@ pub(crate) fn check_finite_command(t: f64, command: &[f64]) -> Result<(), Contro
     }
 }
 
-/// Renders a dynamics error (no dependency type leaks through ours).
+/// Wraps a dynamics error, kept as the source, with the sample time.
 pub(crate) fn model_error(t: f64) -> impl Fn(DynamicsError) -> ControlError {
-    move |e| ControlError::Model {
-        t,
-        message: e.to_string(),
-    }
+    move |source| ControlError::Model { t, source }
 }
 
 /// In-place lower Cholesky factor of the leading `n×n` block of `a`

@@ -37,10 +37,14 @@ mod inertia;
 mod joint;
 mod kinematics;
 mod model;
+mod parameters;
+mod regressor;
+mod regressor_pass;
 mod rnea;
 mod spatial;
 mod trig;
 mod urdf;
+mod urdf_write;
 
 pub use aba::aba;
 pub use builder::ModelBuilder;
@@ -56,7 +60,14 @@ pub use kinematics::{
     frame_position_jacobian, jacobian_dot_times_qd,
 };
 pub use model::{Frame, FrameId, Joint, JointIndex, JointLimits, JointType, Model};
+pub use parameters::BODY_PARAMETER_NAMES;
+pub use regressor::{
+    coriolis_transpose_regressor, coriolis_transpose_regressor_into, momentum_regressor,
+    momentum_regressor_into, slotine_li_regressor, slotine_li_regressor_into, torque_regressor,
+    torque_regressor_into, JointTerms, PARAMETERS_PER_BODY,
+};
 pub use rnea::{coriolis_times_qd, gravity, rnea, rnea_with_wrench};
+pub use urdf_write::URDF_UNLIMITED;
 
 /// Built-in robots, each documented with its source.
 pub mod robots;

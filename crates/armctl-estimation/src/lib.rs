@@ -20,8 +20,17 @@
 //!   zeros, e.g. the block-MIMO model of Koivo–Guo (25)–(28)
 //!   ([`StructuredRls::koivo_guo_block`]); both behind
 //!   [`MultiOutputEstimator`] and [`MultiOutputDiagnostics`].
+//! * Vector-output samples on the single-output [`Rls`]: q rows y = Y θ
+//!   sharing one θ (e.g. all joint torques of an arm and its regressor),
+//!   forgetting once per sample ([`Rls::update_rows`]), and the
+//!   covariance-scaled step a composite adaptive law adds
+//!   ([`Rls::step_along_covariance`]).
 //! * [`BatchLeastSquares`] — offline least squares on faer (QR or normal
 //!   equations, with a conditioning check) to validate RLS and get θ̂(0).
+//! * [`identification`] (feature `identification`, default) — rigid-body
+//!   parameter identification from `armctl-dynamics`' torque regressor:
+//!   base parameters, weighted LS with %σ, zero-phase filtering and
+//!   differentiation, physically consistent estimates.
 //!
 //! Without the default `std` feature only the fixed-size estimators remain,
 //! and they need no float library (`no_std`, no `libm`). Design decisions:
@@ -58,6 +67,8 @@ mod covariance;
 mod error;
 mod estimator;
 mod guards;
+#[cfg(feature = "identification")]
+pub mod identification;
 mod linalg;
 mod report;
 #[cfg(feature = "std")]
@@ -65,6 +76,7 @@ mod structured;
 mod traits;
 mod ud;
 mod update;
+mod vector_output;
 
 #[cfg(feature = "batch")]
 pub use batch::{BatchLeastSquares, BatchMethod, BatchOptions, BatchSolution};

@@ -18,7 +18,8 @@ pub mod sweep;
 mod tagged;
 
 pub use build::{
-    build, BoxedController, Builder, Built, ControllerContext, ControllerFactory, Part, ScenarioRunner,
+    build, robot_model, BoxedController, Builder, Built, ControllerContext, ControllerFactory, Part,
+    ScenarioRunner,
 };
 pub use error::{error_chain, OverrideProblem, Problem, RegistrationProblem, ScenarioError, SyntaxCause};
 pub use load::{line_col, load, load_str, load_with_overrides, parse_override, set_dotted, Loaded, Override};
