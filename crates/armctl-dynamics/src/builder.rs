@@ -210,6 +210,7 @@ impl ModelBuilder {
                 offset: c.offset,
                 trans: c.trans,
                 inertia: BodyInertia::ZERO,
+                body: BodyInertia::ZERO,
                 frame_rot: c.frame_rot,
             };
             joint.set_model_inertia(bi);

@@ -198,6 +198,7 @@ mod tests {
             offset: c.offset,
             trans: c.trans,
             inertia: BodyInertia::ZERO,
+            body: BodyInertia::ZERO,
             frame_rot: c.frame_rot,
         };
         let q_child = c.frame_rot.map_or(Matrix3::identity(), |f| f.q);

@@ -88,6 +88,12 @@ impl Model {
                 h: b.h * factor,
                 i: b.i.scaled(factor),
             };
+            let b = &mut jm.body;
+            *b = BodyInertia {
+                m: b.m * factor,
+                h: b.h * factor,
+                i: b.i.scaled(factor),
+            };
         }
         m.base_inertia = m.base_inertia.scaled(factor);
         Ok(m)
@@ -115,6 +121,7 @@ impl Model {
         let c = place.transform_point(&offset);
         let add = BodyInertia::from_com(mass, &c, &Matrix3::zeros());
         m.jm[body].inertia.add_assign(&add);
+        m.jm[body].sync_model_inertia();
         m.joints[body].inertia = Inertia::from_body(&m.jm[body].model_inertia());
         Ok(m)
     }

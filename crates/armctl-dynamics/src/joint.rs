@@ -687,6 +687,10 @@ pub(crate) struct JointModel {
     pub trans: Vector3<f64>,
     /// Body inertia about the internal frame origin, internal axes.
     pub inertia: BodyInertia,
+    /// The same inertia in the model (link) frame, as given: kept so the
+    /// public parameters (`Model::dynamic_parameters`, `to_urdf`) are what
+    /// was set, not a rotation there and back (which moves the last bit).
+    pub body: BodyInertia,
     /// Internal vs model frame of the body (None: they coincide).
     pub frame_rot: Option<FrameRot>,
 }
@@ -743,18 +747,25 @@ impl JointModel {
 
     /// The body inertia in the model frame (the builder's / URDF's axes).
     pub(crate) fn model_inertia(&self) -> BodyInertia {
-        match &self.frame_rot {
+        self.body
+    }
+
+    /// Re-derives the model-frame inertia from the internal one (after an
+    /// edit made in internal coordinates).
+    pub(crate) fn sync_model_inertia(&mut self) {
+        self.body = match &self.frame_rot {
             None => self.inertia,
             Some(f) => BodyInertia {
                 m: self.inertia.m,
                 h: mat3_vec(&f.q, &self.inertia.h),
                 i: self.inertia.i.rotated(&f.q),
             },
-        }
+        };
     }
 
     /// Sets the body inertia from one given in the model frame.
     pub(crate) fn set_model_inertia(&mut self, b: &BodyInertia) {
+        self.body = *b;
         self.inertia = match &self.frame_rot {
             None => *b,
             Some(f) => BodyInertia {

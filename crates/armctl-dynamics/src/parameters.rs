@@ -1,12 +1,12 @@
 //! The inertial parameter vector π of a model (10 per moving body, the
 //! regressor's column order) and the way back: a model with a given π.
 
-use nalgebra::{DVector, Matrix3, Vector3};
+use nalgebra::{DVector, Vector3};
 
 use crate::error::ModelError;
 use crate::model::{Inertia, Model, NO_PARENT};
 use crate::regressor::PARAMETERS_PER_BODY;
-use crate::spatial::BodyInertia;
+use crate::spatial::{BodyInertia, Sym3};
 
 /// Short names of a body's ten parameters, in order (suffixed with the
 /// 1-based joint index by [`Model::dynamic_parameter_names`]).
@@ -36,12 +36,12 @@ pub(crate) fn body_to_parameters(b: &BodyInertia) -> [f64; PARAMETERS_PER_BODY] 
         b.h.x,
         b.h.y,
         b.h.z,
-        i[(0, 0)],
-        i[(0, 1)],
-        i[(1, 1)],
-        i[(0, 2)],
-        i[(1, 2)],
-        i[(2, 2)],
+        i.at(0, 0),
+        i.at(0, 1),
+        i.at(1, 1),
+        i.at(0, 2),
+        i.at(1, 2),
+        i.at(2, 2),
     ]
 }
 
@@ -49,7 +49,8 @@ pub(crate) fn parameters_to_body(p: &[f64; PARAMETERS_PER_BODY]) -> BodyInertia 
     BodyInertia {
         m: p[0],
         h: Vector3::new(p[1], p[2], p[3]),
-        i: Matrix3::new(p[4], p[5], p[7], p[5], p[6], p[8], p[7], p[8], p[9]),
+        // Sym3 storage: xx, yy, zz, xy, xz, yz.
+        i: Sym3([p[4], p[6], p[9], p[5], p[7], p[8]]),
     }
 }
 
@@ -62,7 +63,7 @@ impl Model {
         let mut pi = DVector::zeros(PARAMETERS_PER_BODY * self.nv());
         for (k, jm) in self.jm.iter().enumerate() {
             pi.rows_mut(PARAMETERS_PER_BODY * k, PARAMETERS_PER_BODY)
-                .copy_from_slice(&body_to_parameters(&jm.inertia));
+                .copy_from_slice(&body_to_parameters(&jm.model_inertia()));
         }
         pi
     }
@@ -129,11 +130,9 @@ impl Model {
                 .validate()
                 .map_err(|e| ModelError::inertia("link", name, e))?;
             model.joints[k].inertia = inertia;
-            let jm = &mut model.jm[k];
-            jm.inertia = body;
-            jm.mass = inertia.mass;
-            jm.com = inertia.com;
-            jm.i_com = inertia.inertia_com;
+            // π is in the model (link) frame; the kernels keep the body
+            // inertia in the joint's internal frame (joint.rs).
+            model.jm[k].set_model_inertia(&body);
         }
         let mut content: Vec<f64> = model
             .jm

@@ -7,9 +7,83 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::model::{Axis, JointModel, Model, NO_PARENT};
+use crate::joint::rodrigues;
+use crate::model::{Joint, Model, NO_PARENT};
 use crate::regressor::PARAMETERS_PER_BODY;
-use crate::spatial::{BodyInertia, Force, Motion};
+use crate::spatial::{sym_ix, BodyInertia, Force, Motion, Se3};
+
+/// Direction of a joint axis in its model (link) frame: `+e_k` exactly, or
+/// anything else. The regressor's parameters are Pinocchio's, in the link
+/// frames, so this pass works in those frames rather than in the kernels'
+/// internal ones (`joint.rs`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Axis {
+    X,
+    Y,
+    Z,
+    General(Vector3<f64>),
+}
+
+/// One joint in its model frames: what the pass reads of it.
+#[derive(Debug, Clone, Copy)]
+struct JointModel {
+    parent: usize,
+    prismatic: bool,
+    axis: Axis,
+    /// parent-body ← joint frame at q = 0.
+    placement: Se3,
+    /// The placement has no rotation.
+    place_identity: bool,
+}
+
+impl JointModel {
+    fn new(j: &Joint, parent: usize) -> JointModel {
+        let a = j.joint_type.axis().into_inner();
+        let axis = if a == Vector3::x() {
+            Axis::X
+        } else if a == Vector3::y() {
+            Axis::Y
+        } else if a == Vector3::z() {
+            Axis::Z
+        } else {
+            Axis::General(a)
+        };
+        let placement = Se3::from_isometry(&j.placement);
+        JointModel {
+            parent,
+            prismatic: j.joint_type.is_prismatic(),
+            axis,
+            placement,
+            place_identity: placement.r == Matrix3::identity(),
+        }
+    }
+
+    fn axis_vector(&self) -> Vector3<f64> {
+        match self.axis {
+            Axis::X => Vector3::x(),
+            Axis::Y => Vector3::y(),
+            Axis::Z => Vector3::z(),
+            Axis::General(a) => a,
+        }
+    }
+
+    /// parent-body ← body transform at `q`: placement · joint(q).
+    fn local_transform(&self, q: f64) -> Se3 {
+        let pl = &self.placement;
+        let a = self.axis_vector();
+        if self.prismatic {
+            return Se3 {
+                r: pl.r,
+                p: pl.p + pl.r * (a * q),
+            };
+        }
+        let (s, c) = crate::trig::sin_cos(q);
+        Se3 {
+            r: pl.r * rodrigues(&a, s, c),
+            p: pl.p,
+        }
+    }
+}
 
 /// A spatial motion as `[ω; v]` in a plain array (the pass is written out
 /// on arrays: nalgebra's generic small-matrix code and products with the
@@ -323,8 +397,7 @@ fn slotine_li_columns(v: &M6, vr: &M6, ar: &M6) -> BodyColumns {
     let inn = std::array::from_fn(|e| {
         let (r, c) = ENTRIES[e];
         let mut unit = BodyInertia::ZERO;
-        unit.i[(r, c)] = 1.0;
-        unit.i[(c, r)] = 1.0;
+        unit.i.0[sym_ix(r, c)] = 1.0;
         slotine_li_force(&unit, &v, &vr, &ar).n.into()
     });
     BodyColumns::from_parts(fm, hn, hf, inn)
@@ -383,7 +456,8 @@ pub(crate) fn forward_pass(
     let a0: M6 = [0.0, 0.0, 0.0, -g.x, -g.y, -g.z];
     let mut bound = 0.0f64;
     let forces = matches!(pass, Pass::Torque | Pass::SlotineLi { .. });
-    for (i, jm) in m.jm.iter().enumerate() {
+    for i in 0..m.jm.len() {
+        let jm = &JointModel::new(&m.joints[i], m.jm[i].parent);
         let x = Link::new(jm, q[i]);
         ws.x[i] = x;
         let p = jm.parent;
@@ -499,7 +573,8 @@ pub(crate) fn project(m: &Model, ws: &mut RegressorScratch, y: &mut [f64], ld: u
     // One contiguous fill (a memset) is cheaper than strided zero stores
     // outside each subtree.
     y.fill(0.0);
-    for (i, jm) in m.jm.iter().enumerate() {
+    for i in 0..m.jm.len() {
+        let jm = &JointModel::new(&m.joints[i], m.jm[i].parent);
         let end = ws.subtree_end[i];
         let mut si = [0.0; 6];
         if velocity_cross {
@@ -587,8 +662,7 @@ mod tests {
         let fm = Vector3::new(c.v[0][0], c.v[1][0], c.v[2][0]);
         assert!(f.n.amax() < 1e-15 && (f.f - fm).amax() < 1e-14);
         let mut unit = BodyInertia::ZERO;
-        unit.i[(1, 2)] = 1.0;
-        unit.i[(2, 1)] = 1.0;
+        unit.i.0[sym_ix(1, 2)] = 1.0;
         let f = slotine_li_force(&unit, &v, &vr, &ar);
         let n_yz = Vector3::new(c.w[0][8], c.w[1][8], c.w[2][8]);
         assert!(f.f.amax() < 1e-15 && (f.n - n_yz).amax() < 1e-14);
