@@ -20,7 +20,7 @@ pub mod model;
 pub mod report;
 pub mod scenarios;
 
-pub use model::{Ctx, Experiment, FigureOut, Metric, Outcome, Paper, Record, RunFailure};
+pub use model::{Ctx, Experiment, FigureOut, Kind, Metric, Outcome, Paper, Record, RunFailure};
 pub use report::Summary;
 
 use rayon::prelude::*;
@@ -225,6 +225,9 @@ fn run_one(e: &Experiment, ctx: &Ctx) -> Ran {
     };
     let mut figures = Vec::new();
     if let Ok(o) = &mut outcome {
+        if let Some(v) = o.joint_limit_violation {
+            o.number("max_joint_limit_violation", v);
+        }
         let mut problems = Vec::new();
         for (name, m) in &o.metrics {
             if !m.is_finite() {
@@ -252,7 +255,7 @@ fn run_one(e: &Experiment, ctx: &Ctx) -> Ran {
 }
 
 fn record(e: &Experiment, r: &Ran) -> Record {
-    let (metrics, pass, error, run_failed, logs) = match &r.outcome {
+    let (metrics, met, error, run_failed, logs) = match &r.outcome {
         Ok(o) => (
             o.metrics.iter().cloned().collect(),
             o.pass,
@@ -269,10 +272,12 @@ fn record(e: &Experiment, r: &Ran) -> Record {
     Record {
         id: e.id.to_string(),
         paper: e.paper,
+        kind: e.kind,
         claim: e.claim.to_string(),
         criterion: e.criterion.to_string(),
         metrics,
-        pass,
+        pass: (e.kind == Kind::Claim).then_some(met),
+        criterion_met: met,
         error,
         run_failed,
         figures: r.figures.iter().map(|(p, _)| p.clone()).collect(),
