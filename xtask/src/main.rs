@@ -1,6 +1,7 @@
 //! `cargo xtask`: project automation. Parses arguments, runs, sets the exit
 //! status; everything else is in the library.
 
+mod bench;
 mod fuzz;
 
 use std::path::PathBuf;
@@ -15,6 +16,7 @@ USAGE:
     cargo xtask gains
     cargo xtask drives
     cargo xtask fuzz [--seconds N] [--target T]... [--update-corpus]
+    cargo xtask bench [--quick] [--rounds N] [--filter TEXT] [--no-peers] [--native] [--out DIR]
 
 reproduce  runs both papers' experiments and writes REPORT.md, summary.json,
            figures/ and logs/ to DIR (default target/reproduce). Exit status 1
@@ -25,7 +27,10 @@ gains      prints the scenario gains and start configurations by the rules of
            xtask/src/gains.rs.
 drives     derives the Stanford arm's DC-motor preset for the Koivo–Guo line
            (xtask/src/drives.rs) and prints it with the shipped preset's margins.
-fuzz       runs the AFL++ fuzz targets of crates/armctl-fuzz (docs/fuzzing.md).";
+fuzz       runs the AFL++ fuzz targets of crates/armctl-fuzz (docs/fuzzing.md).
+bench      runs every criterion benchmark against the peers (Pinocchio, MuJoCo)
+           measured in the same run; writes target/bench/REPORT.md and
+           summary.json (docs/performance.md).";
 
 fn parse(args: &[String]) -> Result<xtask::Options, String> {
     let mut opts = xtask::Options::new();
@@ -99,6 +104,7 @@ fn main() -> ExitCode {
             }
         },
         Some("fuzz") => fuzz::main(&args[1..]),
+        Some("bench") => bench::main(&args[1..]),
         Some("list") => {
             for id in xtask::experiment_ids() {
                 println!("{id}");
