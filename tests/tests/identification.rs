@@ -26,7 +26,7 @@ use armctl_estimation::identification::{
     BaseParameterOptions, BaseParameters, IdentificationData, LeastSquaresOptions, LsEstimate,
     PhysicalOptions, ZeroPhaseLowPass,
 };
-use armctl_sim::Rng;
+use armctl_rng::Rng;
 use armctl_trajectory::excitation::{
     optimise_excitation, ExcitationLimits, ExcitationOptions, FourierExcitation,
 };

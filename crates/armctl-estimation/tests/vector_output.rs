@@ -27,18 +27,7 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// A fixed SplitMix64 stream mapped to [lo, hi).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
+use armctl_rng::SplitMix64 as Rng;
 
 /// θ̂(N) = argmin Σ_k μ^(N−1−k) ‖y_k − Y_k θ‖² + μ^N (θ − θ₀)ᵀ P₀⁻¹ (θ − θ₀).
 fn weighted_ls(samples: &[Sample], mu: f64, theta0: &DVector<f64>, p0: f64) -> DVector<f64> {
@@ -58,13 +47,13 @@ fn weighted_ls(samples: &[Sample], mu: f64, theta0: &DVector<f64>, p0: f64) -> D
 type Sample = (DMatrix<f64>, DVector<f64>, Vec<f64>);
 
 fn samples(count: usize, q: usize, p: usize, seed: u64) -> Vec<Sample> {
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let truth: Vec<f64> = (0..p).map(|j| 0.5 + j as f64 * 0.25).collect();
     (0..count)
         .map(|_| {
-            let y = DMatrix::from_fn(q, p, |_, _| rng.next(-1.0, 1.0));
-            let t =
-                &y * DVector::from_column_slice(&truth) + DVector::from_fn(q, |_, _| rng.next(-0.05, 0.05));
+            let y = DMatrix::from_fn(q, p, |_, _| rng.uniform_in(-1.0, 1.0));
+            let t = &y * DVector::from_column_slice(&truth)
+                + DVector::from_fn(q, |_, _| rng.uniform_in(-0.05, 0.05));
             let rows = y.transpose().as_slice().to_vec();
             (y, t, rows)
         })

@@ -24,7 +24,7 @@ use faer::Mat;
 use nalgebra::{DMatrix, DVector};
 
 use super::error::IdentificationError;
-use super::rng::SplitMix64;
+use armctl_rng::SplitMix64;
 
 /// Columns with a norm below this fraction of the largest column's are
 /// structurally zero (rounding noise).
@@ -301,9 +301,9 @@ pub(crate) fn random_regressor(
     for s in 0..states {
         for (j, joint) in model.joints().iter().enumerate() {
             let (lo, hi) = sample_range(joint);
-            q[j] = rng.uniform(lo, hi);
-            qd[j] = rng.uniform(-options.max_velocity, options.max_velocity);
-            qdd[j] = rng.uniform(-options.max_acceleration, options.max_acceleration);
+            q[j] = rng.uniform_in(lo, hi);
+            qd[j] = rng.uniform_in(-options.max_velocity, options.max_velocity);
+            qdd[j] = rng.uniform_in(-options.max_acceleration, options.max_acceleration);
         }
         torque_regressor_into(model, &mut data, &q, &qd, &qdd, terms, w.rows_mut(s * n, n))
             .map_err(|source| IdentificationError::Regressor { sample: s, source })?;
@@ -341,8 +341,8 @@ mod tests {
     fn collinear_and_zero_columns_regroup() {
         let rows = 40;
         let mut rng = SplitMix64::new(3);
-        let a: Vec<f64> = (0..rows).map(|_| rng.uniform(-1.0, 1.0)).collect();
-        let b: Vec<f64> = (0..rows).map(|_| rng.uniform(-1.0, 1.0)).collect();
+        let a: Vec<f64> = (0..rows).map(|_| rng.uniform_in(-1.0, 1.0)).collect();
+        let b: Vec<f64> = (0..rows).map(|_| rng.uniform_in(-1.0, 1.0)).collect();
         // columns: a, 0.5 a, 0, b
         let w = DMatrix::from_fn(rows, 4, |i, j| match j {
             0 => a[i],

@@ -437,10 +437,10 @@ mod tests {
     /// truth; with the truth outside the cone it lands on the boundary.
     #[test]
     fn fits_consistent_truth_and_stays_consistent_otherwise() {
-        use crate::identification::rng::SplitMix64;
+        use armctl_rng::SplitMix64;
         let mut rng = SplitMix64::new(5);
         let rows = 200;
-        let w = DMatrix::from_fn(rows, 10, |_, _| rng.uniform(-1.0, 1.0));
+        let w = DMatrix::from_fn(rows, 10, |_, _| rng.uniform_in(-1.0, 1.0));
         let truth = DVector::from_column_slice(&[2.0, 0.2, -0.1, 0.4, 0.2, 0.008, 0.19, -0.04, 0.02, 0.12]);
         assert!(pseudo_inertia_min_eigenvalues(truth.as_slice(), 1)[0] > 0.0);
         let tau: Vec<f64> = (&w * &truth).iter().copied().collect();
