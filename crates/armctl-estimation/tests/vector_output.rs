@@ -6,18 +6,21 @@
 #![allow(unsafe_code)] // the counting GlobalAlloc
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use armctl_estimation::{
     DynRls, DynUdRls, FixedRls, Guards, ParamBound, RecursiveEstimator, SkipReason, UpdateStatus,
 };
 use nalgebra::{DMatrix, DVector};
 
+// Counted per thread: the other tests of this binary run in parallel.
+thread_local! {
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
 struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        ALLOCS.with(|c| c.set(c.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -154,11 +157,14 @@ fn a_sample_allocates_nothing() {
     let mut est = DynRls::new(0.99, DVector::zeros(60), 1e3, Guards::default()).unwrap();
     let d = vec![0.1; 60];
     let mut out = [0.0; 6];
-    let before = ALLOCS.load(Ordering::SeqCst);
+    let before = ALLOCS.with(Cell::get);
     for (_, t, rows) in &data {
         est.update_rows(rows, t.as_slice()).unwrap();
         est.step_along_covariance(&d, 1e-3).unwrap();
         est.predict_rows_into(rows, &mut out).unwrap();
     }
-    assert_eq!(ALLOCS.load(Ordering::SeqCst) - before, 0);
+    assert_eq!(ALLOCS.with(Cell::get) - before, 0);
+    // The counter does see this thread's allocations.
+    let v = std::hint::black_box(vec![0u8; 64]);
+    assert!(ALLOCS.with(Cell::get) > before && v.len() == 64);
 }
