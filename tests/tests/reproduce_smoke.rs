@@ -51,6 +51,7 @@ fn quick_reproduce_writes_a_complete_finite_summary() {
         "koivo_guo_line_computed_torque",
         "li_han_puma_curve17_joint_pd_ik",
         "li_han_puma_curve17_computed_torque",
+        "slotine_li_puma560",
     ] {
         assert!(ids.contains(required), "{required} missing");
     }
@@ -58,7 +59,11 @@ fn quick_reproduce_writes_a_complete_finite_summary() {
     for e in experiments {
         let id = e["id"].as_str().unwrap();
         let paper = e["paper"].as_str().unwrap();
-        assert!(paper == "koivo-guo" || paper == "li-han", "{id}: paper {paper}");
+        match e["kind"].as_str().unwrap() {
+            "paper" => assert!(paper == "koivo-guo" || paper == "li-han", "{id}: paper {paper}"),
+            "extra" => assert_eq!(paper, "armctl", "{id}"),
+            other => panic!("{id}: kind {other}"),
+        }
         assert!(!e["claim"].as_str().unwrap().is_empty(), "{id}: no claim");
         let pass = e["pass"].as_bool().expect("pass is a bool");
         if !pass {

@@ -269,6 +269,7 @@ fn record(e: &Experiment, r: &Ran) -> Record {
     Record {
         id: e.id.to_string(),
         paper: e.paper,
+        kind: e.paper.row_kind(),
         claim: e.claim.to_string(),
         criterion: e.criterion.to_string(),
         metrics,

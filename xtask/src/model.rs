@@ -15,6 +15,9 @@ pub enum Paper {
     /// Li & Han ~1990, Lyapunov Cartesian control.
     #[serde(rename = "li-han")]
     LiHan,
+    /// Neither: armctl's own extra rows (issue 13), not paper claims.
+    #[serde(rename = "armctl")]
+    Extra,
 }
 
 impl Paper {
@@ -23,6 +26,7 @@ impl Paper {
         match self {
             Paper::KoivoGuo => "koivo-guo",
             Paper::LiHan => "li-han",
+            Paper::Extra => "armctl",
         }
     }
     /// Citation for the report.
@@ -30,8 +34,27 @@ impl Paper {
         match self {
             Paper::KoivoGuo => "Koivo & Guo 1983, Adaptive linear controller for robotic manipulators",
             Paper::LiHan => "Li & Han ~1990, A Lyapunov-based Cartesian trajectory control",
+            Paper::Extra => "armctl extra (issue 13): not a claim of either paper, not counted with them",
         }
     }
+    /// What a row of `summary.json` is: `"paper"` (a claim or a baseline of
+    /// a paper's task) or `"extra"`.
+    pub fn row_kind(self) -> RowKind {
+        match self {
+            Paper::Extra => RowKind::Extra,
+            _ => RowKind::Paper,
+        }
+    }
+}
+
+/// The `kind` of a `summary.json` row.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RowKind {
+    /// A paper's claim or a baseline on a paper's task.
+    Paper,
+    /// armctl's own result (issue 13), not counted as a paper claim.
+    Extra,
 }
 
 /// A metric value: a number or a list (per joint, per speed, ...), SI units.
@@ -196,8 +219,10 @@ impl fmt::Debug for Experiment {
 pub struct Record {
     /// Experiment id.
     pub id: String,
-    /// `koivo-guo` or `li-han`.
+    /// `koivo-guo`, `li-han`, or `armctl` for an extra row.
     pub paper: Paper,
+    /// `"paper"` or `"extra"`.
+    pub kind: RowKind,
     /// The paper's claim.
     pub claim: String,
     /// The criterion `pass` is judged by.

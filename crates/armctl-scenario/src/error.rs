@@ -52,6 +52,13 @@ pub enum ScenarioError {
         /// The trajectory crate's error.
         source: armctl_trajectory::TrajectoryError,
     },
+    /// An excitation (Fourier series) reference rejected a setting.
+    Excitation {
+        /// The dotted key.
+        key: String,
+        /// The trajectory crate's error.
+        source: armctl_trajectory::excitation::ExcitationError,
+    },
     /// An inverse-kinematics solve (the start configuration) failed.
     Ik {
         /// The dotted key.
@@ -115,6 +122,7 @@ impl fmt::Display for ScenarioError {
             ScenarioError::Invalid { key, problem } => write!(f, "invalid setting `{key}`: {problem}"),
             ScenarioError::Model { key, .. }
             | ScenarioError::Trajectory { key, .. }
+            | ScenarioError::Excitation { key, .. }
             | ScenarioError::Ik { key, .. }
             | ScenarioError::Control { key, .. }
             | ScenarioError::Sim { key, .. } => write!(f, "invalid setting `{key}`"),
@@ -145,6 +153,7 @@ impl Error for ScenarioError {
             ScenarioError::Syntax { source, .. } => Some(source),
             ScenarioError::Model { source, .. } => Some(&**source),
             ScenarioError::Trajectory { source, .. } => Some(source),
+            ScenarioError::Excitation { source, .. } => Some(source),
             ScenarioError::Ik { source, .. } => Some(&**source),
             ScenarioError::Control { source, .. } => Some(source),
             ScenarioError::Sim { source, .. } => Some(source),
@@ -209,6 +218,7 @@ fn same<T>(x: T) -> T {
 rejection! {
     armctl_dynamics::ModelError => Model(Box::new),
     armctl_trajectory::TrajectoryError => Trajectory(same),
+    armctl_trajectory::excitation::ExcitationError => Excitation(same),
     armctl_trajectory::IkError => Ik(Box::new),
     armctl_control::ControlError => Control(same),
     armctl_sim::SimError => Sim(same),

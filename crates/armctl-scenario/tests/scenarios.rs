@@ -248,3 +248,57 @@ fn period_not_a_multiple_of_dt_is_rejected_or_stepped_short() {
         built.runner.plant.time()
     );
 }
+
+const SLOTINE_LI: &str = r#"
+[robot]
+model = "puma560"
+[plant]
+dt_s = 0.001
+[controller]
+kind = "slotine_li"
+period_s = 0.001
+lambda = 5.0
+kd_bandwidth = 20.0
+adaptation_rate = 2.0
+initial_mass_scale = 1.5
+[reference]
+kind = "joint_fourier"
+base_hz = 0.25
+periods = 1.0
+q_centre = [0.0, -0.6, 0.4, 0.0, 0.5, 0.0]
+a = [[0.4, 0.2], [0.3, -0.2], [-0.4, 0.3], [0.6, 0.3], [-0.5, 0.4], [0.6, -0.3]]
+b = [[0.2, -0.1], [-0.3, 0.2], [0.2, 0.2], [-0.3, 0.4], [0.4, 0.2], [0.3, 0.5]]
+"#;
+
+#[test]
+fn slotine_li_on_a_fourier_excitation_runs_and_bad_settings_name_their_key() {
+    let loaded = load_str(SLOTINE_LI, "t.toml", Path::new(".")).unwrap();
+    let out = scenario::run(&loaded).unwrap();
+    assert_eq!(out.summary.status, RunStatus::Ok);
+    // one period of 4 s at 1 ms, starting on the reference
+    assert_eq!(out.summary.samples, 4001);
+    assert!(out.summary.all.rms_error_revolute_rad < 0.05);
+    assert_eq!(out.log.layout.p, 60, "θ̂ logged");
+    let cases: &[(&str, &str, &str)] = &[
+        ("kd_bandwidth = 20.0", "kd_bandwidth = 20.0\nkd = 3.0", "not both"),
+        ("kd_bandwidth = 20.0", "", "controller.kd"),
+        (
+            "adaptation_rate = 2.0",
+            "adaptation_rate = -2.0",
+            "controller.adaptation_rate",
+        ),
+        ("lambda = 5.0", "lambda = 0.0", "lambda[0]"),
+        (
+            "initial_mass_scale = 1.5",
+            "initial_mass_scale = 0.0",
+            "controller.initial_mass_scale",
+        ),
+        ("base_hz = 0.25", "base_hz = -1.0", "reference"),
+        ("[0.4, 0.2], [0.3, -0.2],", "[0.4, 0.2],", "reference"),
+    ];
+    for (from, to, expect) in cases {
+        assert!(SLOTINE_LI.contains(from), "{from}");
+        let e = err_of(&SLOTINE_LI.replacen(from, to, 1));
+        assert!(e.contains(expect), "`{to}`: got `{e}`, expected `{expect}`");
+    }
+}

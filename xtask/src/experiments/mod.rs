@@ -5,6 +5,7 @@
 //! restated in `docs/reproduce.md`. Changing one to make a result pass is
 //! not allowed: change it only if it misreads the paper, and say so there.
 
+pub mod extras;
 pub mod koivo_guo;
 pub mod li_han;
 
@@ -317,6 +318,15 @@ pub fn registry() -> Vec<Experiment> {
             BASELINE_CT,
             LH_PUMA_CRITERION,
             lh_puma_fast_ct,
+        ),
+        // ---------------------------------------------------------------- extras (issue 13)
+        e(
+            "slotine_li_puma560",
+            Paper::Extra,
+            "Extra: Slotine–Li adaptive control of the PUMA 560 from a +50 % mass model",
+            "Issue 13 (not a paper claim): the Slotine–Li adaptive controller, started from a model with every mass and inertia +50 %, tracks after adaptation at least three times better than the same controller with adaptation off, and its estimate converges in the excited directions.",
+            extras::SLOTINE_LI_CRITERION,
+            extras::slotine_li_puma560,
         ),
     ]
 }

@@ -248,7 +248,92 @@ fn builtin(b: &BuiltinController, ctx: &ControllerContext<'_>) -> Result<BoxedCo
             };
             Box::new(ctl::OperationalSpace::new(model, cfg).map_err(at(key))?)
         }
+        BuiltinController::SlotineLi(s) => Box::new(slotine_li(s, model, t)?),
     })
+}
+
+/// `kind = "slotine_li"`: θ̂(0) from the (optionally mass-scaled) model, Γ
+/// by `relative_gamma`, K_D given or from a bandwidth.
+fn slotine_li(
+    s: &crate::schema::SlotineLiSpec,
+    model: Model,
+    t: f64,
+) -> Result<ctl::SlotineLi, ScenarioError> {
+    let (key, n) = ("controller", model.nv());
+    let kd = match (&s.kd, s.kd_bandwidth) {
+        (Some(kd), None) => per_joint("controller.kd", kd, n)?,
+        (None, Some(b)) => {
+            if !(b.is_finite() && b >= 0.0) {
+                return Err(ScenarioError::invalid(
+                    "controller.kd_bandwidth",
+                    Problem::Negative(b),
+                ));
+            }
+            let mut data = model.data();
+            let m0 = armctl_dynamics::crba(&model, &mut data, &vec![0.0; n]).map_err(|e| {
+                ScenarioError::rejected(
+                    key,
+                    ctl::ControlError::Model {
+                        t: f64::NAN,
+                        message: e.to_string(),
+                    },
+                )
+            })?;
+            (0..n).map(|j| b * m0[(j, j)]).collect()
+        }
+        (Some(_), Some(_)) => {
+            return Err(ScenarioError::invalid(
+                "controller.kd",
+                Problem::Conflicts {
+                    with: "controller.kd_bandwidth",
+                },
+            ))
+        }
+        (None, None) => {
+            return Err(ScenarioError::invalid(
+                "controller.kd",
+                Problem::Required {
+                    by: "`slotine_li` (or give `kd_bandwidth`)".into(),
+                },
+            ))
+        }
+    };
+    let terms = armctl_dynamics::JointTerms {
+        armature: s.armature,
+        viscous: s.viscous,
+        coulomb: s.coulomb,
+    };
+    let initial_model = match s.initial_mass_scale {
+        Some(f) => model
+            .scale_masses(f)
+            .map_err(at("controller.initial_mass_scale"))?,
+        None => model.clone(),
+    };
+    let zeros = vec![0.0; n];
+    let theta0 = terms.parameters(&initial_model, &zeros, &zeros).map_err(|e| {
+        ScenarioError::rejected(
+            key,
+            ctl::ControlError::Model {
+                t: f64::NAN,
+                message: e.to_string(),
+            },
+        )
+    })?;
+    if !(s.adaptation_rate.is_finite() && s.adaptation_rate >= 0.0) {
+        return Err(ScenarioError::invalid(
+            "controller.adaptation_rate",
+            Problem::Negative(s.adaptation_rate),
+        ));
+    }
+    let cfg = ctl::SlotineLiConfig {
+        period: t,
+        lambda: per_joint("controller.lambda", &s.lambda, n)?,
+        kd,
+        gamma: ctl::relative_gamma(theta0.as_slice(), n, s.adaptation_rate),
+        terms,
+        initial: Some(theta0.as_slice().to_vec()),
+    };
+    ctl::SlotineLi::new(model, cfg).map_err(at(key))
 }
 
 fn pd(s: &crate::schema::PdSpec, n: usize) -> Result<(Vec<f64>, Vec<f64>), ScenarioError> {

@@ -314,7 +314,9 @@ fn hand_move(path: &PathSpec) -> Result<Option<(SharedPath, Vec<Part>)>, Scenari
             let parts = polyline_parts(&poly);
             (Arc::new(poly) as SharedPath, parts)
         }
-        PathSpec::JointSetpoint { .. } | PathSpec::JointQuintic { .. } => return Ok(None),
+        PathSpec::JointSetpoint { .. } | PathSpec::JointQuintic { .. } | PathSpec::JointFourier { .. } => {
+            return Ok(None)
+        }
     }))
 }
 
@@ -513,6 +515,39 @@ fn joint_path(
             Ok(Paths {
                 cartesian: None,
                 joint: Some(Arc::new(traj::HoldJoint::new(q, hold).map_err(&e)?)),
+                parts,
+                repeats: Vec::new(),
+                default_q0: Some(start),
+            })
+        }
+        PathSpec::JointFourier {
+            base_hz,
+            q_centre,
+            a,
+            b,
+            periods,
+        } => {
+            let q0 = joint_list("reference.q_centre", q_centre, n)?;
+            let series =
+                traj::excitation::FourierExcitation::new(*base_hz, q0, a.clone(), b.clone(), *periods)
+                    .map_err(at("reference"))?;
+            let start = traj::JointTrajectory::sample_at(&series, 0.0)
+                .q
+                .as_slice()
+                .to_vec();
+            let d = traj::JointTrajectory::duration(&series);
+            let mut parts: Vec<Part> = (0..periods.ceil() as usize)
+                .map(|k| {
+                    let t0 = k as f64 / base_hz;
+                    window(format!("period {}", k + 1), t0, (t0 + 1.0 / base_hz).min(d))
+                })
+                .collect();
+            if hold > 0.0 {
+                parts.push(window("hold", d, d + hold));
+            }
+            Ok(Paths {
+                cartesian: None,
+                joint: Some(Arc::new(traj::HoldJoint::new(series, hold).map_err(&e)?)),
                 parts,
                 repeats: Vec::new(),
                 default_q0: Some(start),

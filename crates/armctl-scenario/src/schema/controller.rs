@@ -119,6 +119,8 @@ pub enum BuiltinController {
     Rmrc(RmrcSpec),
     /// Operational-space control: `armctl_control::OperationalSpace`.
     Osc(OscSpec),
+    /// Slotine–Li adaptive control: `armctl_control::SlotineLi`.
+    SlotineLi(SlotineLiSpec),
 }
 
 impl BuiltinController {
@@ -352,4 +354,36 @@ pub struct OscSpec {
 
 fn osc_damping() -> f64 {
     1e-6
+}
+
+/// `kind = "slotine_li"`: τ = Y(q, q̇, q̇_r, q̈_r) θ̂ − K_D s, θ̂̇ = −Γ Yᵀ s.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SlotineLiSpec {
+    /// Λ (1/s): s = ė + Λ e.
+    pub lambda: PerJoint,
+    /// K_D (N m s/rad); or give `kd_bandwidth`.
+    #[serde(default)]
+    pub kd: Option<PerJoint>,
+    /// K_D_j = this × M_jj(q = 0) of the controller's model (1/s): the same
+    /// bandwidth on heavy and light joints.
+    #[serde(default)]
+    pub kd_bandwidth: Option<f64>,
+    /// The rate of `armctl_control::relative_gamma` (1/s per unit relative
+    /// error): every parameter adapts at the same relative rate; 0 turns
+    /// adaptation off.
+    pub adaptation_rate: f64,
+    /// θ̂(0) from the controller's model with every mass and inertia × this
+    /// (`Model::scale_masses`). Default 1.
+    #[serde(default)]
+    pub initial_mass_scale: Option<f64>,
+    /// Adapt an armature column per joint. Default false.
+    #[serde(default)]
+    pub armature: bool,
+    /// Adapt a viscous-friction column per joint. Default false.
+    #[serde(default)]
+    pub viscous: bool,
+    /// Adapt a Coulomb-friction column per joint. Default false.
+    #[serde(default)]
+    pub coulomb: bool,
 }

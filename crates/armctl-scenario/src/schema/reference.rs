@@ -206,4 +206,20 @@ pub enum PathSpec {
         /// Move time (s).
         duration_s: f64,
     },
+    /// A periodic finite Fourier series per joint, the excitation of
+    /// identification (`armctl_trajectory::excitation::FourierExcitation`):
+    /// q_j(t) = q₀_j + Σ_l a_jl/(ω l) sin(ω l t) − b_jl/(ω l) cos(ω l t),
+    /// ω = 2π `base_hz`; coefficients used as given.
+    JointFourier {
+        /// Base frequency (Hz): the period is 1/`base_hz`.
+        base_hz: f64,
+        /// Centre positions q₀.
+        q_centre: Vec<f64>,
+        /// a[j][l] (rad/s or m/s), harmonic l + 1, one row per joint.
+        a: Vec<Vec<f64>>,
+        /// b[j][l], same shape.
+        b: Vec<Vec<f64>>,
+        /// Length in periods.
+        periods: f64,
+    },
 }
