@@ -8,28 +8,7 @@ use crate::cartesian::{TaskKinematics, TaskSpace};
 use crate::interface::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
 use crate::util;
 use armctl_dynamics::{self as dynamics, Data, FrameId, Model};
-use armctl_trajectory::JointSample;
 use nalgebra::{DMatrix, DVector, Vector6};
-
-fn joint_target(reference: &Reference, n: usize) -> Result<&JointSample, ControlError> {
-    let s = reference.joint.as_ref().ok_or(ControlError::MissingReference {
-        needed: ReferenceKind::Joint,
-    })?;
-    for (what, len) in [
-        ("reference.q", s.q.len()),
-        ("reference.qd", s.qd.len()),
-        ("reference.qdd", s.qdd.len()),
-    ] {
-        if len != n {
-            return Err(ControlError::DimensionMismatch {
-                what: what.to_string(),
-                expected: n,
-                got: len,
-            });
-        }
-    }
-    Ok(s)
-}
 
 /// Independent joint PD servos τᵢ = Kpᵢ (q_dᵢ − qᵢ) + Kvᵢ (q̇_dᵢ − q̇ᵢ)
 /// (Li–Han Fig. 1, "Kp + s Kv"), optionally + g(q) from a model.
@@ -93,7 +72,7 @@ impl Controller for JointPd {
         let n = self.dof();
         util::check_command(command, n)?;
         util::check_measurement(m, n)?;
-        let r = joint_target(reference, n)?;
+        let r = util::joint_reference(reference, n)?;
         for j in 0..n {
             command[j] = self.kp[j] * (r.q[j] - m.q[j]) + self.kv[j] * (r.qd[j] - m.qd[j]);
         }
@@ -160,7 +139,7 @@ impl Controller for ComputedTorque {
         let n = self.dof();
         util::check_command(command, n)?;
         util::check_measurement(m, n)?;
-        let r = joint_target(reference, n)?;
+        let r = util::joint_reference(reference, n)?;
         for j in 0..n {
             self.accel[j] = r.qdd[j] + self.kv[j] * (r.qd[j] - m.qd[j]) + self.kp[j] * (r.q[j] - m.q[j]);
         }

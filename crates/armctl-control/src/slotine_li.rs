@@ -364,15 +364,9 @@ impl SlotineLi {
     }
 }
 
-/// Lengths and finiteness of (q, q̇) and the reference.
+/// Lengths and finiteness of (q, q̇) and the reference's lengths.
 fn check_state(q: &[f64], qd: &[f64], r: &JointSample, n: usize) -> Result<(), ControlError> {
-    for (what, len) in [
-        ("q", q.len()),
-        ("qd", qd.len()),
-        ("reference.q", r.q.len()),
-        ("reference.qd", r.qd.len()),
-        ("reference.qdd", r.qdd.len()),
-    ] {
+    for (what, len) in [("q", q.len()), ("qd", qd.len())] {
         if len != n {
             return Err(ControlError::DimensionMismatch {
                 what: what.to_string(),
@@ -381,6 +375,7 @@ fn check_state(q: &[f64], qd: &[f64], r: &JointSample, n: usize) -> Result<(), C
             });
         }
     }
+    util::check_joint_sample(r, n)?;
     if let Some(joint) = (0..n).find(|&j| !(q[j].is_finite() && qd[j].is_finite())) {
         return Err(ControlError::NonFiniteMeasurement { t: f64::NAN, joint });
     }
@@ -415,10 +410,7 @@ impl Controller for SlotineLi {
         let n = self.dof();
         util::check_command(command, n)?;
         util::check_measurement(m, n)?;
-        let r = reference.joint.as_ref().ok_or(ControlError::MissingReference {
-            needed: ReferenceKind::Joint,
-        })?;
-        check_state(m.q.as_slice(), m.qd.as_slice(), r, n)?;
+        let r = util::joint_reference(reference, n)?;
         self.law.evaluate(
             m.t,
             m.q.as_slice(),

@@ -257,26 +257,6 @@ fn velocity_reference(
     vd + c * (h.yd1 - h.y1) / period
 }
 
-fn joint_reference(reference: &Reference, n: usize) -> Result<&JointSample, ControlError> {
-    let s = reference.joint.as_ref().ok_or(ControlError::MissingReference {
-        needed: ReferenceKind::Joint,
-    })?;
-    for (what, len) in [
-        ("reference.q", s.q.len()),
-        ("reference.qd", s.qd.len()),
-        ("reference.qdd", s.qdd.len()),
-    ] {
-        if len != n {
-            return Err(ControlError::DimensionMismatch {
-                what: what.to_string(),
-                expected: n,
-                got: len,
-            });
-        }
-    }
-    Ok(s)
-}
-
 /// Koivo–Guo (24): u = b̂⁰ / (b̂⁰² + ε) · e, with e = v* − â² v(k−1) − b̂¹ u(k−1) − ĥ.
 /// Returns `None` at 0/0 (b̂⁰² + ε not positive). Public for tests and
 /// for users who run their own estimator.
@@ -448,7 +428,7 @@ impl Controller for SisoStc {
         let (n, t, period) = (self.n, m.t, self.cfg.period);
         util::check_command(command, n)?;
         util::check_measurement(m, n)?;
-        let r = joint_reference(reference, n)?;
+        let r = util::joint_reference(reference, n)?;
         for j in 0..n {
             let (y, v) = (m.q[j], m.qd[j]);
             if self.samples == 0 {
@@ -829,7 +809,7 @@ impl Controller for BlockStc {
         let (n, t, period) = (self.n, m.t, self.cfg.period);
         util::check_command(command, n)?;
         util::check_measurement(m, n)?;
-        let r = joint_reference(reference, n)?;
+        let r = util::joint_reference(reference, n)?;
         if self.samples == 0 {
             for j in 0..n {
                 self.history[j] = History {

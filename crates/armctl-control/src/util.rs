@@ -1,8 +1,9 @@
 //! Shared checks and small allocation-free dense kernels used by every
 //! controller (gain validation, measurement checks, an in-place Cholesky).
 
-use crate::interface::{ControlError, Measurement};
+use crate::interface::{ControlError, Measurement, Reference, ReferenceKind};
 use armctl_dynamics::{DynamicsError, FrameId, Model};
+use armctl_trajectory::JointSample;
 use nalgebra::DMatrix;
 
 /// A gain that must be finite and ≥ 0.
@@ -166,6 +167,33 @@ pub(crate) fn cholesky_solve(l: &DMatrix<f64>, n: usize, b: &mut [f64]) {
         }
         b[i] = s / l[(i, i)];
     }
+}
+
+/// The joint part of `reference`, its three vectors of length `n`.
+pub(crate) fn joint_reference(reference: &Reference, n: usize) -> Result<&JointSample, ControlError> {
+    let s = reference.joint.as_ref().ok_or(ControlError::MissingReference {
+        needed: ReferenceKind::Joint,
+    })?;
+    check_joint_sample(s, n)?;
+    Ok(s)
+}
+
+/// A joint sample's q, q̇ and q̈ have length `n`.
+pub(crate) fn check_joint_sample(s: &JointSample, n: usize) -> Result<(), ControlError> {
+    for (what, len) in [
+        ("reference.q", s.q.len()),
+        ("reference.qd", s.qd.len()),
+        ("reference.qdd", s.qdd.len()),
+    ] {
+        if len != n {
+            return Err(ControlError::DimensionMismatch {
+                what: what.to_string(),
+                expected: n,
+                got: len,
+            });
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

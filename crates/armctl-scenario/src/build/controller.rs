@@ -252,6 +252,17 @@ fn builtin(b: &BuiltinController, ctx: &ControllerContext<'_>) -> Result<BoxedCo
     })
 }
 
+/// A dynamics error of the controller's model, as the controller reports it.
+fn model_error(e: armctl_dynamics::DynamicsError) -> ScenarioError {
+    ScenarioError::rejected(
+        "controller",
+        ctl::ControlError::Model {
+            t: f64::NAN,
+            message: e.to_string(),
+        },
+    )
+}
+
 /// `kind = "slotine_li"`: θ̂(0) from the (optionally mass-scaled) model, Γ
 /// by `relative_gamma`, K_D given or from a bandwidth.
 fn slotine_li(
@@ -270,15 +281,7 @@ fn slotine_li(
                 ));
             }
             let mut data = model.data();
-            let m0 = armctl_dynamics::crba(&model, &mut data, &vec![0.0; n]).map_err(|e| {
-                ScenarioError::rejected(
-                    key,
-                    ctl::ControlError::Model {
-                        t: f64::NAN,
-                        message: e.to_string(),
-                    },
-                )
-            })?;
+            let m0 = armctl_dynamics::crba(&model, &mut data, &vec![0.0; n]).map_err(model_error)?;
             (0..n).map(|j| b * m0[(j, j)]).collect()
         }
         (Some(_), Some(_)) => {
@@ -310,15 +313,9 @@ fn slotine_li(
         None => model.clone(),
     };
     let zeros = vec![0.0; n];
-    let theta0 = terms.parameters(&initial_model, &zeros, &zeros).map_err(|e| {
-        ScenarioError::rejected(
-            key,
-            ctl::ControlError::Model {
-                t: f64::NAN,
-                message: e.to_string(),
-            },
-        )
-    })?;
+    let theta0 = terms
+        .parameters(&initial_model, &zeros, &zeros)
+        .map_err(model_error)?;
     if !(s.adaptation_rate.is_finite() && s.adaptation_rate >= 0.0) {
         return Err(ScenarioError::invalid(
             "controller.adaptation_rate",
