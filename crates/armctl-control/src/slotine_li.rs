@@ -421,11 +421,7 @@ impl Controller for SlotineLi {
             &mut self.theta_dot,
         )?;
         if let Some(c) = self.theta_dot.iter().position(|x| !x.is_finite()) {
-            return Err(ControlError::Estimation {
-                t: m.t,
-                index: c,
-                message: "non-finite adaptation rate".to_string(),
-            });
+            return Err(ControlError::NonFiniteAdaptation { t: m.t, parameter: c });
         }
         for (th, d) in self.theta.iter_mut().zip(&self.theta_dot) {
             *th += self.period * d;

@@ -14,7 +14,6 @@
 
 pub mod drive;
 pub mod error;
-pub mod ik;
 pub mod integrator;
 pub mod log;
 pub mod metrics;
@@ -23,7 +22,7 @@ pub mod reference;
 pub mod runner;
 
 pub use drive::JointDrive;
-pub use error::SimError;
+pub use error::{PlantError, SimError};
 pub use integrator::Integrator;
 pub use log::Log;
 pub use metrics::Metrics;

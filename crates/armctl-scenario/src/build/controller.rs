@@ -258,7 +258,7 @@ fn model_error(e: armctl_dynamics::DynamicsError) -> ScenarioError {
         "controller",
         ctl::ControlError::Model {
             t: f64::NAN,
-            message: e.to_string(),
+            source: e,
         },
     )
 }
