@@ -121,7 +121,25 @@ fn every_controller_steps_without_allocating() {
             )
             .unwrap(),
         ),
+        Box::new(
+            SlotineLi::new(
+                model.scale_masses(1.5).unwrap(),
+                SlotineLiConfig {
+                    terms: armctl_dynamics::JointTerms::ALL,
+                    ..SlotineLiConfig::new(t, vec![5.0; n], vec![20.0; n], 0.1)
+                },
+            )
+            .unwrap(),
+        ),
         Box::new(SisoStc::new(n, SisoStcConfig::guarded(0.016, n)).unwrap()),
+        // resets inside the counted window (samples at k ms, 50..250)
+        Box::new(
+            ResetSchedule::new(
+                SisoStc::new(n, SisoStcConfig::guarded(0.016, n)).unwrap(),
+                vec![0.1, 0.2],
+            )
+            .unwrap(),
+        ),
         Box::new(BlockStc::new(BlockStcConfig::guarded(0.016)).unwrap()),
     ];
     let motors = vec![

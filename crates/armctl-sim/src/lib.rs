@@ -15,6 +15,7 @@
 pub mod drive;
 pub mod error;
 pub mod integrator;
+pub mod limits;
 pub mod log;
 pub mod metrics;
 pub mod plant;
@@ -24,6 +25,7 @@ pub mod runner;
 pub use drive::JointDrive;
 pub use error::{PlantError, SimError};
 pub use integrator::Integrator;
+pub use limits::{JointLimitMonitor, LimitExcursion, LimitStatus};
 pub use log::Log;
 pub use metrics::Metrics;
 pub use plant::{Plant, RigidBodyPlant, SensorModel};

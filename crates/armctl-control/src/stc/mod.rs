@@ -8,7 +8,7 @@
 //! 2. update the estimator with φ(k−1) = [v(k−2), u(k−1), u(k−2), 1] and
 //!    target v(k) (skipped on the first two samples: no history yet);
 //! 3. velocity reference with position correction
-//!    v*(k+1) = v_d(k+1) + c [y_d(k−1) − y(k−1)] / T (papers.md *use*
+//!    v*(k+1) = v_d(k+1) + c [y_d(k−1) − y(k−1)] / T (docs/papers.md *use*
 //!    reading; v_d(k+1) ≈ q̇_d(k) + T q̈_d(k), exact for piecewise-constant
 //!    acceleration such as the triangle profile), or the literal
 //!    v*(k+1) = v_d(k) + c [...] / T ([`VelocityReference::Literal`]);
@@ -20,8 +20,8 @@
 //! With the paper's θ̂(0) = [1, 0, 0, 0] and ε = b̂⁰², (24) is 0/0 on the
 //! first step. Decision (docs/control.md): [`DegeneratePolicy::Error`]
 //! (default of [`SisoStcConfig::paper_literal`]) returns
-//! [`ControlError::DegenerateLaw`] — the literal scheme *stops*, as the
-//! prototype in papers.md does; [`DegeneratePolicy::ZeroCommand`] outputs
+//! [`ControlError::DegenerateLaw`] — the literal scheme *stops*, as
+//! docs/papers.md ("Hazards") predicts; [`DegeneratePolicy::ZeroCommand`] outputs
 //! u = 0 for that joint and that sample and carries on (the count is in
 //! [`SisoStc::degenerate_steps`]). Never NaN.
 //!
@@ -74,7 +74,7 @@ pub enum EpsilonPolicy {
     serde(rename_all = "snake_case")
 )]
 pub enum VelocityReference {
-    /// v*(k+1) = v_d(k+1) + c [y_d(k−1) − y(k−1)]/T (papers.md *use*).
+    /// v*(k+1) = v_d(k+1) + c [y_d(k−1) − y(k−1)]/T (docs/papers.md *use*).
     Nominal,
     /// v*(k+1) = v_d(k) + c [y_d(k−1) − y(k−1)]/T (the paper as printed).
     Literal,
