@@ -47,9 +47,7 @@ pub fn slotine_li_puma560(ctx: &Ctx) -> Result<Outcome, RunFailure> {
         ..Outcome::default()
     };
     for (run, what) in [(&adaptive, "adaptive"), (&fixed, "adaptation off")] {
-        for w in &run.summary.warnings {
-            out.note(format!("Simulator warning ({what}): {w}"));
-        }
+        scenarios::observe(&mut out, run);
         if let Some(e) = run.error() {
             out.fail(format!("{what}: the run stopped: {e}"));
         }
