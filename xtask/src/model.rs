@@ -15,6 +15,9 @@ pub enum Paper {
     /// Li & Han ~1990, Lyapunov Cartesian control.
     #[serde(rename = "li-han")]
     LiHan,
+    /// Neither: armctl's own extra rows (issue 13), not paper claims.
+    #[serde(rename = "armctl")]
+    Extra,
 }
 
 impl Paper {
@@ -23,6 +26,7 @@ impl Paper {
         match self {
             Paper::KoivoGuo => "koivo-guo",
             Paper::LiHan => "li-han",
+            Paper::Extra => "armctl",
         }
     }
     /// Citation for the report.
@@ -30,6 +34,7 @@ impl Paper {
         match self {
             Paper::KoivoGuo => "Koivo & Guo 1983, Adaptive linear controller for robotic manipulators",
             Paper::LiHan => "Li & Han ~1990, A Lyapunov-based Cartesian trajectory control",
+            Paper::Extra => "armctl extra (issue 13): not a claim of either paper, not counted with them",
         }
     }
 }
@@ -242,7 +247,7 @@ impl fmt::Debug for Experiment {
 pub struct Record {
     /// Experiment id.
     pub id: String,
-    /// `koivo-guo` or `li-han`.
+    /// `koivo-guo`, `li-han`, or `armctl` for an extra row.
     pub paper: Paper,
     /// `claim`, `baseline` or `extra`.
     pub kind: Kind,

@@ -130,19 +130,7 @@ pub(crate) fn joint_reference(reference: &Reference, n: usize) -> Result<&JointS
     let s = reference.joint.as_ref().ok_or(ControlError::MissingReference {
         needed: ReferenceKind::Joint,
     })?;
-    for (what, len) in [
-        ("reference.q", s.q.len()),
-        ("reference.qd", s.qd.len()),
-        ("reference.qdd", s.qdd.len()),
-    ] {
-        if len != n {
-            return Err(ControlError::DimensionMismatch {
-                what: what.to_string(),
-                expected: n,
-                got: len,
-            });
-        }
-    }
+    check_joint_sample(s, n)?;
     Ok(s)
 }
 
@@ -206,6 +194,24 @@ pub(crate) fn cholesky_solve(l: &DMatrix<f64>, n: usize, b: &mut [f64]) {
         }
         b[i] = s / l[(i, i)];
     }
+}
+
+/// A joint sample's q, q̇ and q̈ have length `n`.
+pub(crate) fn check_joint_sample(s: &JointSample, n: usize) -> Result<(), ControlError> {
+    for (what, len) in [
+        ("reference.q", s.q.len()),
+        ("reference.qd", s.qd.len()),
+        ("reference.qdd", s.qdd.len()),
+    ] {
+        if len != n {
+            return Err(ControlError::DimensionMismatch {
+                what: what.to_string(),
+                expected: n,
+                got: len,
+            });
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

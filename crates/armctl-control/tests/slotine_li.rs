@@ -189,13 +189,8 @@ fn case(robot_index: usize, scale: f64, kd: f64, gamma: f64, seed: u64) -> (Loop
         ..SlotineLiConfig::new(1e-3, lambda(n), kd.clone(), 0.0)
     };
     let controller = SlotineLi::new(plant.clone(), cfg).unwrap();
-    let mut u = seed;
-    let mut next = || {
-        u = u
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (u >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = armctl_rng::SplitMix64::new(seed);
+    let mut next = || rng.uniform();
     let reference = Sine {
         q0: (0..n).map(|_| 0.6 * (next() - 0.5)).collect(),
         a: (0..n).map(|_| 0.2 + 0.3 * next()).collect(),

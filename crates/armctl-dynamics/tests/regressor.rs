@@ -24,19 +24,14 @@ fn all_robots() -> Vec<Model> {
     v
 }
 
-/// A fixed SplitMix64 stream mapped to [lo, hi).
-struct Rng(u64);
+/// The project's seeded SplitMix64 stream, drawn as vectors.
+struct Rng(armctl_rng::SplitMix64);
 impl Rng {
-    fn next(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
+    fn new(seed: u64) -> Self {
+        Rng(armctl_rng::SplitMix64::new(seed))
     }
     fn vec(&mut self, n: usize, lo: f64, hi: f64) -> Vec<f64> {
-        (0..n).map(|_| self.next(lo, hi)).collect()
+        (0..n).map(|_| self.0.uniform_in(lo, hi)).collect()
     }
 }
 
@@ -48,7 +43,7 @@ fn rel(a: &[f64], b: &[f64]) -> f64 {
 
 #[test]
 fn y_times_pi_is_rnea_on_every_robot() {
-    let mut rng = Rng(13);
+    let mut rng = Rng::new(13);
     for model in all_robots() {
         let n = model.nv();
         let pi = model.dynamic_parameters();
@@ -73,7 +68,7 @@ fn y_times_pi_is_rnea_on_every_robot() {
 /// RNEA is linear in π: central differences are exact up to rounding.
 #[test]
 fn y_is_the_derivative_of_rnea_in_pi() {
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     for model in all_robots() {
         let n = model.nv();
         // Move π well inside the physically consistent set (heavier bodies,
@@ -188,7 +183,7 @@ fn panda_regressor_matches_pinocchio() {
 
 #[test]
 fn slotine_li_regressor_is_m_qddr_plus_c_qdr_plus_g() {
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     for model in all_robots() {
         let n = model.nv();
         let pi = model.dynamic_parameters();
@@ -246,7 +241,7 @@ fn joint_terms_are_diagonal_blocks_after_the_body_columns() {
     let y = torque_regressor(&model, &mut d, &q, &qd, &qdd).unwrap().clone();
     assert_eq!(big.view((2, 0), (n, nb)), y);
     assert!(big.row(0).iter().all(|x| x.is_nan()));
-    let mut rng = Rng(3);
+    let mut rng = Rng::new(3);
     let extra = DVector::from_vec(rng.vec(3 * n, 0.0, 1.0));
     let tau_extra = big.view((2, nb), (n, 3 * n)) * &extra;
     for j in 0..n {
@@ -443,7 +438,7 @@ fn a_model_with_given_parameters_round_trips_and_checks_them() {
 /// kinetic energy in q (an independent route).
 #[test]
 fn momentum_and_coriolis_transpose_regressors() {
-    let mut rng = Rng(17);
+    let mut rng = Rng::new(17);
     for model in all_robots() {
         let n = model.nv();
         let pi = model.dynamic_parameters();

@@ -393,15 +393,12 @@ pub fn excitation_condition(
     Ok(if lo > 0.0 { hi / lo } else { f64::INFINITY })
 }
 
-/// A deterministic SplitMix64 stream with Gaussian draws (Box–Muller).
-struct Rng(u64);
+/// The project's seeded SplitMix64 stream with Gaussian draws (Box–Muller,
+/// cosine branch: the same stream the excitation was tuned with).
+struct Rng(armctl_rng::SplitMix64);
 impl Rng {
     fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        self.0.uniform()
     }
     fn normal(&mut self) -> f64 {
         let u1 = self.uniform().max(f64::MIN_POSITIVE);
@@ -528,7 +525,7 @@ pub fn optimise_excitation(
         });
     }
     let per = free_per_joint(options.harmonics);
-    let mut rng = Rng(options.seed);
+    let mut rng = Rng(armctl_rng::SplitMix64::new(options.seed));
     // Coefficients are rescaled into the limits anyway: start at unit scale.
     let mut x: Vec<f64> = (0..n * per).map(|_| rng.normal()).collect();
     let objective = |x: &[f64]| -> Result<(f64, FourierExcitation), ExcitationError> {

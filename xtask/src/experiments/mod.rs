@@ -8,6 +8,7 @@
 //! `koivo_guo_payload`, which measured the wrong thing; see
 //! `docs/reproduce.md`).
 
+pub mod extras;
 pub mod koivo_guo;
 pub mod li_han;
 pub mod li_han_puma;
@@ -353,6 +354,16 @@ pub fn registry() -> Vec<Experiment> {
             BASELINE_CT,
             LH_PUMA_CRITERION,
             lh_puma_fast_ct,
+        ),
+        // ---------------------------------------------------------------- extras (issue 13)
+        e(
+            "slotine_li_puma560",
+            Paper::Extra,
+            Extra,
+            "Extra: Slotine–Li adaptive control of the PUMA 560 from a +50 % mass model",
+            "Issue 13 (not a paper claim): the Slotine–Li adaptive controller, started from a model with every mass and inertia +50 %, tracks after adaptation at least three times better than the same controller with adaptation off, and its estimate converges in the excited directions.",
+            extras::SLOTINE_LI_CRITERION,
+            extras::slotine_li_puma560,
         ),
     ]
 }

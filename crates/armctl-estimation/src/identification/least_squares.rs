@@ -285,7 +285,7 @@ fn solve(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::identification::rng::SplitMix64;
+    use armctl_rng::SplitMix64;
 
     /// A linear model with known Gaussian noise per "joint": the estimate is
     /// within its standard deviations, the σ̂_j recover the noise levels and
@@ -296,8 +296,8 @@ mod tests {
         let mut rng = SplitMix64::new(9);
         let mut normal = || {
             // Box–Muller
-            let u1 = rng.uniform(f64::MIN_POSITIVE, 1.0);
-            let u2 = rng.uniform(0.0, 1.0);
+            let u1 = rng.uniform_in(f64::MIN_POSITIVE, 1.0);
+            let u2 = rng.uniform_in(0.0, 1.0);
             (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
         };
         let truth = [1.5, -0.7, 0.25];

@@ -17,7 +17,6 @@ mod error;
 mod filtering;
 mod least_squares;
 mod physical;
-pub(crate) mod rng;
 
 pub use base_parameters::{BaseParameterOptions, BaseParameters};
 pub use error::IdentificationError;
