@@ -412,29 +412,32 @@ impl Controller for SlotineLi {
         reference: &Reference,
         command: &mut [f64],
     ) -> Result<(), ControlError> {
-        let n = self.dof();
-        util::check_command(command, n)?;
-        util::check_measurement(m, n)?;
-        let r = reference.joint.as_ref().ok_or(ControlError::MissingReference {
-            needed: ReferenceKind::Joint,
-        })?;
-        check_state(m.q.as_slice(), m.qd.as_slice(), r, n)?;
-        self.law.evaluate(
-            m.t,
-            m.q.as_slice(),
-            m.qd.as_slice(),
-            r,
-            &self.theta,
-            command,
-            &mut self.theta_dot,
-        )?;
-        if let Some(c) = self.theta_dot.iter().position(|x| !x.is_finite()) {
-            return Err(ControlError::NonFiniteAdaptation { t: m.t, parameter: c });
-        }
-        for (th, d) in self.theta.iter_mut().zip(&self.theta_dot) {
-            *th += self.period * d;
-        }
-        Ok(())
+        // on any error the command is left all zeros (`Controller::step`)
+        util::zeroed_on_error(command, |command| {
+            let n = self.dof();
+            util::check_command(command, n)?;
+            util::check_measurement(m, n)?;
+            let r = reference.joint.as_ref().ok_or(ControlError::MissingReference {
+                needed: ReferenceKind::Joint,
+            })?;
+            check_state(m.q.as_slice(), m.qd.as_slice(), r, n)?;
+            self.law.evaluate(
+                m.t,
+                m.q.as_slice(),
+                m.qd.as_slice(),
+                r,
+                &self.theta,
+                command,
+                &mut self.theta_dot,
+            )?;
+            if let Some(c) = self.theta_dot.iter().position(|x| !x.is_finite()) {
+                return Err(ControlError::NonFiniteAdaptation { t: m.t, parameter: c });
+            }
+            for (th, d) in self.theta.iter_mut().zip(&self.theta_dot) {
+                *th += self.period * d;
+            }
+            Ok(())
+        })
     }
     fn parameter_names(&self) -> Vec<String> {
         self.names.clone()

@@ -516,6 +516,15 @@ fn a_failed_step_leaves_a_zero_command() {
     q[2] = f64::INFINITY;
     let e = ct.step(&meas(&q, &[0.0; 6]), &r, &mut tau).unwrap_err();
     assert_eq!(tau, [0.0; 6], "{e}");
+    // Slotine–Li: velocities that overflow the law
+    let mut sl = SlotineLi::new(
+        robots::puma560(),
+        SlotineLiConfig::new(0.001, vec![5.0; 6], vec![10.0; 6], 1.0),
+    )
+    .unwrap();
+    let mut tau = [7.0; 6];
+    assert!(sl.step(&meas(&Q6, &[1e300; 6]), &r, &mut tau).is_err());
+    assert_eq!(tau, [0.0; 6]);
 }
 
 /// Typed errors keep the lower crate's error as `source()`.
