@@ -24,7 +24,7 @@ pub const TARGET_PEAK_V: f64 = 40.0 / 1.5;
 /// Back-EMF budget at the peak joint speed.
 pub const TARGET_BACK_EMF_V: f64 = 20.0;
 /// Largest armature resistance the sizing picks (Ω): a joint the line
-/// barely moves (joint 4) keeps a larger margin instead of a silly R.
+/// barely loads (joints 5, 6) keeps a larger margin instead of a silly R.
 pub const MAX_RESISTANCE: f64 = 2.0;
 const STEP: f64 = 0.0025;
 
@@ -32,7 +32,7 @@ const STEP: f64 = 0.0025;
 /// speed floor]` — gear ratio, rotor inertia (kg m²), viscous (N m s/rad)
 /// and Coulomb (N m) friction on the motor side (PUMA-like large motors
 /// for joints 1–3, small for 4–6), and the smallest speed the back-EMF
-/// is sized for (joint 4 does not turn on the line).
+/// is sized for (joints 5 and 6 turn slowly on the line).
 pub const STANFORD_CLASS: [[f64; 5]; 6] = [
     [100.0, 2.0e-4, 1.5e-3, 0.2, 2.0],
     [100.0, 2.0e-4, 1.5e-3, 0.2, 2.0],
@@ -238,7 +238,10 @@ mod tests {
             let p = peak_voltage(&demand, i, m);
             let margin = 40.0 / p.total;
             let (qd_peak, _, _) = demand.peaks(i);
-            if qd_peak > 0.1 {
+            // a joint the line barely loads gets R capped at MAX_RESISTANCE
+            // and keeps a larger margin
+            let capped = m.resistance >= MAX_RESISTANCE * (1.0 - 1e-12);
+            if qd_peak > 0.1 && !capped {
                 assert!(
                     (1.45..=1.55).contains(&margin),
                     "joint {}: margin {margin:.3}",

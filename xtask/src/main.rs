@@ -21,7 +21,8 @@ reproduce  runs both papers' experiments and writes REPORT.md, summary.json,
            if any experiment could not run (a claim that is not met is
            reported as FAIL, not an error); 2 on bad usage or unwritable output.
 list       prints the experiment ids.
-gains      prints the scenario gains by the rules of xtask/src/gains.rs.
+gains      prints the scenario gains and start configurations by the rules of
+           xtask/src/gains.rs.
 drives     derives the Stanford arm's DC-motor preset for the Koivo–Guo line
            (xtask/src/drives.rs) and prints it with the shipped preset's margins.
 fuzz       runs the AFL++ fuzz targets of crates/armctl-fuzz (docs/fuzzing.md).";
@@ -68,7 +69,16 @@ fn main() -> ExitCode {
         Some("gains") => match xtask::gains::scenario_gains() {
             Ok(rows) => {
                 for (file, key, values) in rows {
-                    let v: Vec<String> = values.iter().map(|x| xtask::gains::format3(*x)).collect();
+                    let v: Vec<String> = values
+                        .iter()
+                        .map(|x| {
+                            if key == "initial.q" {
+                                format!("{x:.6}")
+                            } else {
+                                xtask::gains::format3(*x)
+                            }
+                        })
+                        .collect();
                     println!("{file}: {key} = [{}]", v.join(", "));
                 }
                 ExitCode::SUCCESS
@@ -106,12 +116,11 @@ fn main() -> ExitCode {
             match xtask::reproduce(&opts) {
                 Ok(summary) => {
                     let failed = summary.run_failures();
-                    let not_passed = summary.not_passed();
-                    let n = summary.experiments.len();
+                    let not_passed = summary.claims_not_met();
+                    let (met, claims) = summary.claims_met();
                     eprintln!(
-                        "xtask: {} of {n} experiments passed, {} did not pass, {} could not run; {:.1} s; report: {}",
-                        n - failed.len() - not_passed.len(),
-                        not_passed.len(),
+                        "xtask: {met} of {claims} claims reproduced ({} entries with baselines and extras), {} could not run; {:.1} s; report: {}",
+                        summary.experiments.len(),
                         failed.len(),
                         summary.wall_time_s,
                         opts.out_dir.join("REPORT.md").display()

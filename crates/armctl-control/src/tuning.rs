@@ -11,6 +11,13 @@
 //!   τ = 0.1 s: its speed decays with that time constant). For the
 //!   nonlinear gain (18) use its value at small errors, β(0) = k (1 + 1/c)
 //!   ([`crate::LiHanGain::beta`] at 0).
+//! * Li–Han K_d, *balanced damping* ([`li_han_damping_balanced`]): the
+//!   same springs, but each sprung joint gets the ζ solving
+//!   `2 ζ = exp(−ζ ω t_s)` for the experiment's settling window t_s
+//!   ([`balanced_damping_ratio`]): the lightest damping whose start-up
+//!   oscillation has decayed to the damping lag when the error is judged.
+//!   The fixed ζ = 0.7 makes the tracking lag K_d q̇ / β large on a moving
+//!   target; the Li–Han reproduction uses this rule.
 //! * Joint PD ([`joint_pd`], N m/rad and N m s/rad): `kp_i = ω² M_ii`,
 //!   `kv_i = 2 ζ ω M_ii` with ω = [`SERVO_OMEGA`] = 20 rad/s and
 //!   ζ = [`SERVO_ZETA`] = 1 (critically damped, each joint alone).
@@ -88,6 +95,77 @@ pub fn li_han_damping(
         .collect())
 }
 
+/// The damping ratio of the Li–Han *balanced damping* rule: the ζ ∈ (0, ½]
+/// that solves `2 ζ = exp(−ζ ω t_s)` for a joint of natural frequency `ω`
+/// (rad/s) judged after a settling window `t_s` (s).
+///
+/// Why: on a moving target law (14) settles onto a lag of about
+/// `2 ζ v / ω` (damping costs accuracy in proportion), while the start-up
+/// oscillation, of size ≈ `v / ω`, decays as `exp(−ζ ω t)`. This ζ makes the
+/// two equal at `t_s`: the lightest damping whose start-up oscillation has
+/// shrunk to the damping lag by the time the error is judged. It depends on
+/// `ω t_s` only (not on the speed). Bisection, 200 halvings.
+pub fn balanced_damping_ratio(omega: f64, settling_s: f64) -> Result<f64, ControlError> {
+    let wt = omega * settling_s;
+    if !(wt.is_finite() && wt > 0.0) {
+        return Err(ControlError::InvalidParameter {
+            name: "omega * settling_s".into(),
+            reason: format!(
+                "balanced damping needs ω t_s > 0 and finite (ω = {omega} rad/s, t_s = {settling_s} s)"
+            ),
+        });
+    }
+    // f(ζ) = 2ζ − exp(−ζ ω t_s) rises from −1 at 0 to 1 − exp(−ω t_s / 2) > 0 at ½.
+    let (mut lo, mut hi) = (0.0f64, 0.5f64);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if 2.0 * mid > (-mid * wt).exp() {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(0.5 * (lo + hi))
+}
+
+/// Li–Han K_d per joint by the *balanced damping* rule
+/// ([`balanced_damping_ratio`]) for an experiment judged after `settling_s`:
+/// each joint the Cartesian spring reaches gets `K_d,i = 2 ζ_i √(K_ii M_ii)`
+/// with `K_ii = β (JᵀJ)_ii`, `ω_i = √(K_ii / M_ii)` and ζ_i from `ω_i t_s`;
+/// a joint it does not reach gets `M_ii / τ` as in [`li_han_damping`].
+/// Evaluated at `q` (the run's start configuration), `M_ii` plus `armature`.
+/// Returns `(K_d, ζ)`, ζ NaN for the unsprung joints.
+///
+/// Unlike the fixed ζ of [`li_han_damping`], which makes the tracking lag
+/// K_d q̇ / β large on a moving target, this is the lightest damping that
+/// has settled the start-up transient when the error is judged; the
+/// reproduction of Li–Han uses it (`docs/reproduce.md`).
+pub fn li_han_damping_balanced(
+    model: &Model,
+    q: &[f64],
+    armature: &[f64],
+    beta: f64,
+    settling_s: f64,
+) -> Result<(Vec<f64>, Vec<f64>), ControlError> {
+    util::positive("beta", beta)?;
+    util::positive("settling_s", settling_s)?;
+    let (mii, jtj) = diagonals(model, q, armature)?;
+    let mut kd = Vec::with_capacity(mii.len());
+    let mut zeta = Vec::with_capacity(mii.len());
+    for (&m, &s) in mii.iter().zip(&jtj) {
+        if s > UNSPRUNG_THRESHOLD {
+            let k = beta * s;
+            let z = balanced_damping_ratio((k / m).sqrt(), settling_s)?;
+            kd.push(2.0 * z * (k * m).sqrt());
+            zeta.push(z);
+        } else {
+            kd.push(m / UNSPRUNG_TIME_CONSTANT);
+            zeta.push(f64::NAN);
+        }
+    }
+    Ok((kd, zeta))
+}
+
 /// Joint PD gains `(kp, kv)` per joint at `q` (module docs).
 pub fn joint_pd(model: &Model, q: &[f64], armature: &[f64]) -> Result<(Vec<f64>, Vec<f64>), ControlError> {
     let (mii, _) = diagonals(model, q, armature)?;
@@ -155,5 +233,43 @@ mod tests {
             joint_pd(&arm, &[0.0], &[]),
             Err(ControlError::Model { .. })
         ));
+    }
+
+    #[test]
+    fn balanced_ratio_solves_its_equation() {
+        for wt in [0.5, 4.94, 43.8, 400.0] {
+            let z = balanced_damping_ratio(wt, 1.0).unwrap();
+            assert!(z > 0.0 && z <= 0.5);
+            assert!((2.0 * z - (-z * wt).exp()).abs() < 1e-12, "ω t_s = {wt}: ζ = {z}");
+        }
+        // a longer window allows lighter damping
+        assert!(balanced_damping_ratio(20.0, 5.0).unwrap() < balanced_damping_ratio(20.0, 2.0).unwrap());
+        assert!(balanced_damping_ratio(0.0, 1.0).is_err());
+        assert!(balanced_damping_ratio(f64::NAN, 1.0).is_err());
+    }
+
+    #[test]
+    fn balanced_damping_gives_each_sprung_joint_its_ratio_and_the_wrist_a_time_constant() {
+        // Hand = wrist centre: the PUMA wrist joints are unsprung.
+        let puma = robots::puma560();
+        let q = [0.3, 0.9, -3.5, 0.0, 0.5, 0.0];
+        let (beta, ts) = (4586.0, 2.0);
+        let (kd, zeta) = li_han_damping_balanced(&puma, &q, &[], beta, ts).unwrap();
+        let (mii, jtj) = diagonals(&puma, &q, &[]).unwrap();
+        for i in 3..6 {
+            assert!(zeta[i].is_nan());
+            assert!((kd[i] - mii[i] / UNSPRUNG_TIME_CONSTANT).abs() < 1e-15);
+        }
+        for i in 0..3 {
+            let k = beta * jtj[i];
+            let z = kd[i] / (2.0 * (k * mii[i]).sqrt());
+            assert!(
+                (z - zeta[i]).abs() < 1e-12 && zeta[i] > 0.0 && zeta[i] < 0.1,
+                "joint {}: ζ = {z}",
+                i + 1
+            );
+            assert!((2.0 * z - (-z * (k / mii[i]).sqrt() * ts).exp()).abs() < 1e-12);
+        }
+        assert!(li_han_damping_balanced(&puma, &q, &[], beta, 0.0).is_err());
     }
 }
