@@ -3,29 +3,18 @@
 //! sample's rows (forgetting once per sample), in both covariance forms;
 //! q = 1 is the single-output estimator; bad data skips the whole sample;
 //! the covariance-scaled step; no allocation per sample.
-#![allow(unsafe_code)] // the counting GlobalAlloc
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use armctl_test_support::{count_allocations, CountingAllocator};
 
 use armctl_estimation::{
     DynRls, DynUdRls, FixedRls, Guards, ParamBound, RecursiveEstimator, SkipReason, UpdateStatus,
 };
 use nalgebra::{DMatrix, DVector};
 
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
+// only this thread's allocations inside `count_allocations` count (a global
+// counter saw the other tests of this binary allocate in parallel)
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 /// A fixed SplitMix64 stream mapped to [lo, hi).
 struct Rng(u64);
@@ -165,11 +154,13 @@ fn a_sample_allocates_nothing() {
     let mut est = DynRls::new(0.99, DVector::zeros(60), 1e3, Guards::default()).unwrap();
     let d = vec![0.1; 60];
     let mut out = [0.0; 6];
-    let before = ALLOCS.load(Ordering::SeqCst);
-    for (_, t, rows) in &data {
-        est.update_rows(rows, t.as_slice()).unwrap();
-        est.step_along_covariance(&d, 1e-3).unwrap();
-        est.predict_rows_into(rows, &mut out).unwrap();
-    }
-    assert_eq!(ALLOCS.load(Ordering::SeqCst) - before, 0);
+    let ((), n) = count_allocations(|| {
+        for (_, t, rows) in &data {
+            est.update_rows(rows, t.as_slice()).unwrap();
+            est.step_along_covariance(&d, 1e-3).unwrap();
+            est.predict_rows_into(rows, &mut out).unwrap();
+        }
+    });
+    assert_eq!(n, 0);
+    assert!(count_allocations(|| std::hint::black_box(vec![1u8; 8])).1 > 0);
 }
