@@ -51,12 +51,13 @@ kind = "koivo_guo_circle"
 "#,
     ),
     (
-        "computed torque, PUMA 560 with rotor inertia (CRBA path), payload",
+        "computed torque, PUMA 560 with rotor inertia (CRBA path), payload, joint stops",
         r#"
 [robot]
 model = "puma560"
 [plant]
 payload_kg = 1.0
+joint_stops = { stiffness = 2e4, damping = 100 }
 [plant.drive]
 motors = "puma560"
 [controller]

@@ -21,6 +21,7 @@ pub mod metrics;
 pub mod plant;
 pub mod reference;
 pub mod runner;
+pub mod stops;
 
 pub use drive::JointDrive;
 pub use error::{PlantError, SimError};
@@ -31,6 +32,7 @@ pub use metrics::{Metrics, MetricsAccumulator};
 pub use plant::{Plant, RigidBodyPlant, SensorModel};
 pub use reference::{ReferenceSource, TrajectoryReference};
 pub use runner::{logged_rows, Observer, RunConfig, RunFailure, Runner};
+pub use stops::JointStops;
 
 /// The README's example, compiled and run as a doctest.
 #[doc = include_str!("../README.md")]

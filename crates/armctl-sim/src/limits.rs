@@ -1,9 +1,9 @@
 //! Joint-limit monitoring of the *simulated* state: every plant step, each
 //! joint position is compared with the model's limits, and every excursion
-//! is kept (first time, worst value, how long). The simulator does not
-//! enforce joint stops; this is what reports a run that wanders outside
-//! them, and what a stop model or a live warning can be built on
-//! ([`JointLimitMonitor::status`] says where each joint is now).
+//! is kept (first time, worst value, how long). By default the simulator
+//! does not enforce joint stops (optional ones: [`crate::stops`]); this is
+//! what reports a run that wanders outside them, or how far a stopped joint
+//! still penetrates ([`JointLimitMonitor::status`] says where each joint is now).
 //!
 //! Allocation-free after construction: [`JointLimitMonitor::observe`] runs
 //! inside the runner's step loop.

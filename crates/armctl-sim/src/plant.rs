@@ -5,6 +5,7 @@
 use crate::drive::{JointDrive, DEFAULT_COULOMB_SMOOTHING};
 use crate::error::{invalid, PlantError, SimError};
 use crate::integrator::{integrate, Integrator, IntegratorWorkspace, SecondOrderSystem, StepFailure};
+use crate::stops::JointStops;
 use armctl_control::{Actuation, Measurement};
 use armctl_dynamics::{self as dyn_, Data, JointType, Model};
 use armctl_rng::Rng;
@@ -42,7 +43,8 @@ pub trait Plant {
     /// Tip pose at any configuration (same kinematics as the plant); a `q`
     /// of the wrong length or with a non-finite entry is refused.
     fn tip_pose_at(&mut self, q: &[f64]) -> Result<Isometry3<f64>, PlantError>;
-    /// Total mechanical energy (rigid body, reflected rotors, gravity), J.
+    /// Total mechanical energy (rigid body, reflected rotors, gravity, and
+    /// the joint-stop springs when stops are on), J.
     fn energy(&mut self) -> f64;
     /// Joint torques the drives produce for `input` at the current state
     /// into `out` (both one entry per joint; else refused, `out` untouched).
@@ -111,6 +113,10 @@ struct DrivenArm {
     use_aba: bool,
     chol: DMatrix<f64>,
     coulomb_eps: f64,
+    /// Joint stops (None = off, the default) and the limits they act at.
+    stops: Option<JointStops>,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
 }
 
 impl SecondOrderSystem for DrivenArm {
@@ -121,6 +127,12 @@ impl SecondOrderSystem for DrivenArm {
         let n = self.drives.len();
         for i in 0..n {
             self.tau[i] = self.drives[i].joint_torque(self.input[i], v[i], self.coulomb_eps);
+        }
+        // Only when on: without stops τ is exactly the drives' (bit-identical runs).
+        if let Some(s) = &self.stops {
+            for i in 0..n {
+                self.tau[i] += s.torque(q[i], v[i], self.lower[i], self.upper[i]);
+            }
         }
         if self.use_aba {
             let qdd =
@@ -288,6 +300,9 @@ impl RigidBodyPlant {
             use_aba,
             chol: DMatrix::zeros(n, n),
             coulomb_eps: DEFAULT_COULOMB_SMOOTHING,
+            stops: None,
+            lower: model.joints().iter().map(|j| j.limits.lower).collect(),
+            upper: model.joints().iter().map(|j| j.limits.upper).collect(),
             model,
         };
         Ok(RigidBodyPlant {
@@ -329,6 +344,20 @@ impl RigidBodyPlant {
         }
         self.arm.coulomb_eps = eps;
         Ok(self)
+    }
+    /// Turns on joint stops ([`JointStops`]) at the model's joint limits;
+    /// settings are checked (typed error). Off by default. Choose k so that
+    /// √(k/I)·dt stays well below the integrator's stability bound (about 1
+    /// for RK4 is comfortable), I the smallest inertia seen by a joint.
+    pub fn with_joint_stops(mut self, stops: JointStops) -> Result<Self, SimError> {
+        stops.validate()?;
+        self.arm.stops = Some(stops);
+        self.ws.invalidate();
+        Ok(self)
+    }
+    /// The joint stops, if on.
+    pub fn joint_stops(&self) -> Option<JointStops> {
+        self.arm.stops
     }
     /// The true model.
     pub fn model(&self) -> &Model {
@@ -459,7 +488,13 @@ impl Plant for RigidBodyPlant {
             .zip(&self.qd)
             .map(|(d, v)| 0.5 * d.armature * v * v)
             .sum();
-        ke + pe + rotor
+        let stop: f64 = match &self.arm.stops {
+            Some(s) => (0..self.q.len())
+                .map(|i| s.energy(self.q[i], self.arm.lower[i], self.arm.upper[i]))
+                .sum(),
+            None => 0.0,
+        };
+        ke + pe + rotor + stop
     }
     fn joint_torques(&self, input: &[f64], out: &mut [f64]) -> Result<(), PlantError> {
         let n = self.q.len();

@@ -8,7 +8,7 @@ use crate::schema::{DriveSpec, MotorsSpec, PlantSpec, SensorPreset, SensorSpec};
 use armctl_control::{Actuation, MotorParameters};
 use armctl_dynamics::units::inches;
 use armctl_dynamics::{JointType, Model};
-use armctl_sim::{JointDrive, RigidBodyPlant, SensorModel};
+use armctl_sim::{JointDrive, JointStops, RigidBodyPlant, SensorModel};
 
 /// The plant and what the controller side needs to know of it.
 pub(crate) struct PlantParts {
@@ -64,6 +64,14 @@ pub(crate) fn build(truth: &Model, p: &PlantSpec, seed: u64) -> Result<PlantPart
         plant = plant
             .with_coulomb_smoothing(eps)
             .map_err(at("plant.coulomb_smoothing"))?;
+    }
+    if let Some(s) = p.joint_stops {
+        plant = plant
+            .with_joint_stops(JointStops {
+                stiffness: s.stiffness,
+                damping: s.damping,
+            })
+            .map_err(at("plant.joint_stops"))?;
     }
     Ok(PlantParts {
         plant,

@@ -32,6 +32,10 @@ pub struct PlantSpec {
     /// Velocity scale of the smoothed Coulomb sign (rad/s or m/s). Default: the plant's.
     #[serde(default)]
     pub coulomb_smoothing: Option<f64>,
+    /// Joint stops at the model's limits, `{ stiffness = …, damping = … }`
+    /// (a stiff spring-damper beyond each limit). Default: none (off).
+    #[serde(default)]
+    pub joint_stops: Option<JointStopsSpec>,
     /// Drive train.
     #[serde(default)]
     pub drive: DriveSpec,
@@ -66,10 +70,22 @@ impl Default for PlantSpec {
             payload_offset_m: [0.0; 3],
             mass_scale: 1.0,
             coulomb_smoothing: None,
+            joint_stops: None,
             drive: DriveSpec::default(),
             sensors: SensorSpec::default(),
         }
     }
+}
+
+/// `[plant] joint_stops = { stiffness = …, damping = … }`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointStopsSpec {
+    /// Stop stiffness (N m/rad on revolute joints, N/m on prismatic ones; > 0).
+    pub stiffness: f64,
+    /// Stop damping (N m s/rad or N s/m; ≥ 0). Default 0.
+    #[serde(default)]
+    pub damping: f64,
 }
 
 /// `[plant.drive]`, tagged by `kind`.
