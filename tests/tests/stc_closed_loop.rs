@@ -257,7 +257,7 @@ fn run_stanford(controller: &mut dyn Controller, samples: usize, seed: u64, gent
         .collect();
     plant.set_state(0.0, &q0, &vec![0.0; n]).unwrap();
     let mut refs = RandomReference::new(&model, seed ^ 0x5eed, &q0, gentle);
-    let period = controller.period();
+    let period = controller.info().period();
     let dt = 0.0025;
     let substeps = (period / dt).round() as usize;
     let mut m = Measurement {
@@ -278,13 +278,13 @@ fn run_stanford(controller: &mut dyn Controller, samples: usize, seed: u64, gent
         m.t = t;
         refs.fill(t, r.joint.as_mut().unwrap());
         if let Err(e) = controller.step(&m, &r, &mut cmd) {
-            panic!("{}: sample {k} (t = {t:.2} s): {e}", controller.name());
+            panic!("{}: sample {k} (t = {t:.2} s): {e}", controller.info().name());
         }
         for j in 0..n {
             assert!(
                 cmd[j].is_finite(),
                 "{}: non-finite command at sample {k}",
-                controller.name()
+                controller.info().name()
             );
             max_abs = max_abs.max(cmd[j].abs());
         }
@@ -298,7 +298,7 @@ fn run_stanford(controller: &mut dyn Controller, samples: usize, seed: u64, gent
         for _ in 0..substeps {
             plant
                 .step(&cmd, dt)
-                .unwrap_or_else(|e| panic!("{}: plant failed at sample {k}: {e}", controller.name()));
+                .unwrap_or_else(|e| panic!("{}: plant failed at sample {k}: {e}", controller.info().name()));
         }
     }
     assert!(max_abs <= 40.0, "|u| ≤ 40 V");
@@ -308,7 +308,7 @@ fn run_stanford(controller: &mut dyn Controller, samples: usize, seed: u64, gent
         .collect();
     eprintln!(
         "{}: RMS position error per joint over the second half of {samples} samples: {rms:.3?}",
-        controller.name()
+        controller.info().name()
     );
     rms
 }
@@ -343,7 +343,7 @@ fn run_stanford_lenient(controller: &mut dyn Controller, samples: usize, seed: u
         .collect();
     plant.set_state(0.0, &q0, &vec![0.0; n]).unwrap();
     let mut refs = RandomReference::new(&model, seed ^ 0x5eed, &q0, gentle);
-    let period = controller.period();
+    let period = controller.info().period();
     let dt = 0.0025;
     let substeps = (period / dt).round() as usize;
     let mut m = Measurement {
@@ -371,7 +371,7 @@ fn run_stanford_lenient(controller: &mut dyn Controller, samples: usize, seed: u
             assert!(
                 cmd[j].is_finite(),
                 "{}: non-finite command at sample {k}",
-                controller.name()
+                controller.info().name()
             );
             max_abs = max_abs.max(cmd[j].abs());
         }
@@ -387,7 +387,7 @@ fn run_stanford_lenient(controller: &mut dyn Controller, samples: usize, seed: u
                 // a diverged plant ends the run; the controller's output was finite throughout
                 eprintln!(
                     "{}: plant diverged at sample {k} ({errors} step errors)",
-                    controller.name()
+                    controller.info().name()
                 );
                 return vec![f64::NAN; n];
             }
@@ -398,10 +398,10 @@ fn run_stanford_lenient(controller: &mut dyn Controller, samples: usize, seed: u
         .iter()
         .map(|s| (s / (samples - samples / 2) as f64).sqrt())
         .collect();
-    eprintln!("{}: {errors} typed step errors", controller.name());
+    eprintln!("{}: {errors} typed step errors", controller.info().name());
     eprintln!(
         "{}: RMS position error per joint over the second half of {samples} samples: {rms:.3?}",
-        controller.name()
+        controller.info().name()
     );
     rms
 }

@@ -5,7 +5,9 @@
 //! Khatib's operational-space control.
 
 use crate::cartesian::{TaskKinematics, TaskSpace};
-use crate::interface::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
+use crate::interface::{
+    Actuation, ControlError, Controller, ControllerInfo, Measurement, Reference, ReferenceKind,
+};
 use crate::util;
 use armctl_dynamics::{self as dynamics, Data, FrameId, Model};
 use nalgebra::{DMatrix, DVector, Vector6};
@@ -16,7 +18,7 @@ use nalgebra::{DMatrix, DVector, Vector6};
 pub struct JointPd {
     kp: Vec<f64>,
     kv: Vec<f64>,
-    period: f64,
+    info: ControllerInfo,
     gravity: Option<(Model, Data)>,
 }
 
@@ -27,7 +29,7 @@ impl JointPd {
         Ok(JointPd {
             kp: util::joint_gains("kp", kp, n)?,
             kv: util::joint_gains("kv", kv, n)?,
-            period: util::period(period)?,
+            info: ControllerInfo::new("joint_pd", n, period, ReferenceKind::Joint, Actuation::Torque)?,
             gravity: None,
         })
     }
@@ -38,29 +40,14 @@ impl JointPd {
         util::same_dof("gravity model joints", kp.len(), &model)?;
         let data = model.data();
         pd.gravity = Some((model, data));
+        pd.info = pd.info.adapted("pd_gravity", Actuation::Torque);
         Ok(pd)
     }
 }
 
 impl Controller for JointPd {
-    fn name(&self) -> &str {
-        if self.gravity.is_some() {
-            "pd_gravity"
-        } else {
-            "joint_pd"
-        }
-    }
-    fn dof(&self) -> usize {
-        self.kp.len()
-    }
-    fn period(&self) -> f64 {
-        self.period
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        ReferenceKind::Joint
-    }
-    fn output_kind(&self) -> Actuation {
-        Actuation::Torque
+    fn info(&self) -> &ControllerInfo {
+        &self.info
     }
     fn reset(&mut self) {}
     fn step(
@@ -70,7 +57,7 @@ impl Controller for JointPd {
         command: &mut [f64],
     ) -> Result<(), ControlError> {
         util::zeroed_on_error(command, |command| {
-            let n = self.dof();
+            let n = self.info.dof();
             util::check_command(command, n)?;
             util::check_measurement(m, n)?;
             let r = util::joint_reference(reference, n)?;
@@ -95,7 +82,7 @@ pub struct ComputedTorque {
     data: Data,
     kp: Vec<f64>,
     kv: Vec<f64>,
-    period: f64,
+    info: ControllerInfo,
     accel: Vec<f64>,
 }
 
@@ -107,7 +94,13 @@ impl ComputedTorque {
         Ok(ComputedTorque {
             kp: util::joint_gains("kp", kp, n)?,
             kv: util::joint_gains("kv", kv, n)?,
-            period: util::period(period)?,
+            info: ControllerInfo::new(
+                "computed_torque",
+                n,
+                period,
+                ReferenceKind::Joint,
+                Actuation::Torque,
+            )?,
             accel: vec![0.0; n],
             model,
             data,
@@ -116,20 +109,8 @@ impl ComputedTorque {
 }
 
 impl Controller for ComputedTorque {
-    fn name(&self) -> &str {
-        "computed_torque"
-    }
-    fn dof(&self) -> usize {
-        self.kp.len()
-    }
-    fn period(&self) -> f64 {
-        self.period
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        ReferenceKind::Joint
-    }
-    fn output_kind(&self) -> Actuation {
-        Actuation::Torque
+    fn info(&self) -> &ControllerInfo {
+        &self.info
     }
     fn reset(&mut self) {}
     fn step(
@@ -139,7 +120,7 @@ impl Controller for ComputedTorque {
         command: &mut [f64],
     ) -> Result<(), ControlError> {
         util::zeroed_on_error(command, |command| {
-            let n = self.dof();
+            let n = self.info.dof();
             util::check_command(command, n)?;
             util::check_measurement(m, n)?;
             let r = util::joint_reference(reference, n)?;
@@ -192,14 +173,20 @@ pub struct ResolvedRate {
     qd_ref: Vec<f64>,
     q_ref: Vec<f64>,
     started: bool,
-    n: usize,
+    info: ControllerInfo,
 }
 
 impl ResolvedRate {
     /// Validates gains, damping and dimensions.
     pub fn new(model: Model, config: ResolvedRateConfig) -> Result<Self, ControlError> {
         let n = model.nv();
-        util::period(config.period)?;
+        let info = ControllerInfo::new(
+            "resolved_rate_dls",
+            n,
+            config.period,
+            ReferenceKind::Cartesian,
+            Actuation::Torque,
+        )?;
         util::non_negative("task_gain", config.task_gain)?;
         util::non_negative("damping", config.damping)?;
         util::joint_gains("kp", &config.kp, n)?;
@@ -213,7 +200,7 @@ impl ResolvedRate {
             qd_ref: vec![0.0; n],
             q_ref: vec![0.0; n],
             started: false,
-            n,
+            info,
         })
     }
 
@@ -224,20 +211,8 @@ impl ResolvedRate {
 }
 
 impl Controller for ResolvedRate {
-    fn name(&self) -> &str {
-        "resolved_rate_dls"
-    }
-    fn dof(&self) -> usize {
-        self.n
-    }
-    fn period(&self) -> f64 {
-        self.cfg.period
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        ReferenceKind::Cartesian
-    }
-    fn output_kind(&self) -> Actuation {
-        Actuation::Torque
+    fn info(&self) -> &ControllerInfo {
+        &self.info
     }
     fn reset(&mut self) {
         self.started = false;
@@ -250,7 +225,7 @@ impl Controller for ResolvedRate {
         command: &mut [f64],
     ) -> Result<(), ControlError> {
         util::zeroed_on_error(command, |command| {
-            let (n, t) = (self.n, m.t);
+            let (n, t) = (self.info.dof(), m.t);
             util::check_command(command, n)?;
             util::check_measurement(m, n)?;
             let target = *self.kin.target(t, reference)?;
@@ -343,14 +318,20 @@ pub struct OperationalSpace {
     lambda_inv: DMatrix<f64>,
     column: DVector<f64>,
     zeros: Vec<f64>,
-    n: usize,
+    info: ControllerInfo,
 }
 
 impl OperationalSpace {
     /// Validates gains, damping and dimensions.
     pub fn new(model: Model, config: OperationalSpaceConfig) -> Result<Self, ControlError> {
         let n = model.nv();
-        util::period(config.period)?;
+        let info = ControllerInfo::new(
+            "operational_space",
+            n,
+            config.period,
+            ReferenceKind::Cartesian,
+            Actuation::Torque,
+        )?;
         util::non_negative("kp", config.kp)?;
         util::non_negative("kv", config.kv)?;
         util::non_negative("damping", config.damping)?;
@@ -365,26 +346,14 @@ impl OperationalSpace {
             lambda_inv: DMatrix::zeros(m, m),
             column: DVector::zeros(n),
             zeros: vec![0.0; n],
-            n,
+            info,
         })
     }
 }
 
 impl Controller for OperationalSpace {
-    fn name(&self) -> &str {
-        "operational_space"
-    }
-    fn dof(&self) -> usize {
-        self.n
-    }
-    fn period(&self) -> f64 {
-        self.cfg.period
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        ReferenceKind::Cartesian
-    }
-    fn output_kind(&self) -> Actuation {
-        Actuation::Torque
+    fn info(&self) -> &ControllerInfo {
+        &self.info
     }
     fn reset(&mut self) {}
     fn step(
@@ -394,7 +363,7 @@ impl Controller for OperationalSpace {
         command: &mut [f64],
     ) -> Result<(), ControlError> {
         util::zeroed_on_error(command, |command| {
-            let (n, t) = (self.n, m.t);
+            let (n, t) = (self.info.dof(), m.t);
             util::check_command(command, n)?;
             util::check_measurement(m, n)?;
             let target = *self.kin.target(t, reference)?;

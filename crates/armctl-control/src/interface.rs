@@ -45,7 +45,7 @@ impl Measurement {
 }
 
 /// The reference at a sample. The runner fills what it has; a controller
-/// reads the part its [`Controller::reference_kind`] names.
+/// reads the part its [`ControllerInfo::reference`] names.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Reference {
     /// Joint-space reference (e.g. a Cartesian path converted by IK).
@@ -200,26 +200,91 @@ impl std::error::Error for ControlError {
     }
 }
 
-/// A digital controller sampled every [`Controller::period`] seconds.
+/// What a controller is, fixed when it is built: its name, how many joints
+/// it commands, its sample period, the reference part it reads and what its
+/// command means. [`Controller::info`] returns it; the runner checks it
+/// against the plant and the reference once, before a run.
 ///
-/// The runner calls [`Controller::step`] once per sample, applies the
-/// command through the plant's actuators (which may saturate it), and then
-/// reports the input actually applied through [`Controller::applied`]. Both
-/// must allocate nothing.
-pub trait Controller {
+/// Built only through [`ControllerInfo::new`], so the period is always
+/// finite and positive.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerInfo {
+    name: String,
+    dof: usize,
+    period: f64,
+    reference: ReferenceKind,
+    output: Actuation,
+}
+
+impl ControllerInfo {
+    /// Errors: a period that is not finite and positive
+    /// ([`ControlError::InvalidParameter`] naming `period`).
+    pub fn new(
+        name: impl Into<String>,
+        dof: usize,
+        period: f64,
+        reference: ReferenceKind,
+        output: Actuation,
+    ) -> Result<Self, ControlError> {
+        crate::util::period(period)?;
+        Ok(ControllerInfo {
+            name: name.into(),
+            dof,
+            period,
+            reference,
+            output,
+        })
+    }
+
     /// Short name for logs and reports.
-    fn name(&self) -> &str;
-    /// Number of joints it commands.
-    fn dof(&self) -> usize;
-    /// Sample period T (s).
-    fn period(&self) -> f64;
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    /// Number of joints it commands: the length of the command, `q` and `q̇`.
+    pub fn dof(&self) -> usize {
+        self.dof
+    }
+    /// Sample period T (s), finite and > 0.
+    pub fn period(&self) -> f64 {
+        self.period
+    }
     /// The reference part it consumes.
-    fn reference_kind(&self) -> ReferenceKind;
+    pub fn reference(&self) -> ReferenceKind {
+        self.reference
+    }
     /// What its command means.
-    fn output_kind(&self) -> Actuation;
+    pub fn output(&self) -> Actuation {
+        self.output
+    }
+
+    /// The same controller under another name and command kind: what an
+    /// adapter wrapping it (torque → voltage, voltage → torque) reports.
+    pub fn adapted(&self, name: impl Into<String>, output: Actuation) -> Self {
+        ControllerInfo {
+            name: name.into(),
+            output,
+            ..self.clone()
+        }
+    }
+}
+
+/// A digital controller sampled every [`ControllerInfo::period`] seconds.
+///
+/// The runner checks [`Controller::info`] against the plant and the
+/// reference once, before the run; then it calls [`Controller::step`] once
+/// per sample, applies the command through the plant's actuators (which may
+/// saturate it), and reports the input actually applied through
+/// [`Controller::applied`]. Both must allocate nothing. A controller used
+/// on its own (outside a runner) still refuses wrong lengths in `step` with
+/// a [`ControlError::DimensionMismatch`].
+pub trait Controller {
+    /// Name, joints, period, reference and output kinds; fixed for the
+    /// controller's life (a runner reads it once).
+    fn info(&self) -> &ControllerInfo;
     /// Back to the initial internal state (estimates, memories).
     fn reset(&mut self);
-    /// Computes the command for this sample into `command` (length `dof()`).
+    /// Computes the command for this sample into `command` (length
+    /// `info().dof()`).
     ///
     /// On `Err` the built-in controllers leave `command` all zeros (no
     /// torque, no voltage), never a partial or non-finite command; an
@@ -243,20 +308,8 @@ pub trait Controller {
 }
 
 impl<C: Controller + ?Sized> Controller for Box<C> {
-    fn name(&self) -> &str {
-        (**self).name()
-    }
-    fn dof(&self) -> usize {
-        (**self).dof()
-    }
-    fn period(&self) -> f64 {
-        (**self).period()
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        (**self).reference_kind()
-    }
-    fn output_kind(&self) -> Actuation {
-        (**self).output_kind()
+    fn info(&self) -> &ControllerInfo {
+        (**self).info()
     }
     fn reset(&mut self) {
         (**self).reset()

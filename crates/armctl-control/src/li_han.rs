@@ -5,7 +5,9 @@
 //! tests and reports.
 
 use crate::cartesian::{TaskKinematics, TaskSpace};
-use crate::interface::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
+use crate::interface::{
+    Actuation, ControlError, Controller, ControllerInfo, Measurement, Reference, ReferenceKind,
+};
 use crate::util;
 use armctl_dynamics::{self as dynamics, Data, FrameId, Model};
 use armctl_trajectory::CartesianSample;
@@ -122,12 +124,11 @@ pub struct LiHanController {
     kin: TaskKinematics,
     gravity_model: Option<(Model, Data)>,
     use_kinematic_gravity: bool,
-    period: f64,
+    info: ControllerInfo,
     position_gain: LiHanGain,
     orientation_gain: LiHanGain,
     joint_damping: Vec<f64>,
     task_damping: f64,
-    n: usize,
 }
 
 impl LiHanController {
@@ -135,7 +136,6 @@ impl LiHanController {
     /// configured otherwise); validates every gain and dimension.
     pub fn new(model: Model, config: LiHanConfig) -> Result<Self, ControlError> {
         let n = model.nv();
-        let period = util::period(config.period)?;
         config.position_gain.validate("position_gain")?;
         config.orientation_gain.validate("orientation_gain")?;
         let joint_damping = util::joint_gains("joint_damping", &config.joint_damping, n)?;
@@ -149,17 +149,29 @@ impl LiHanController {
                 (Some((*m, d)), false)
             }
         };
+        let name = match (config.space, task_damping > 0.0) {
+            (TaskSpace::Position, false) => "li_han",
+            (TaskSpace::Pose, false) => "li_han_pose",
+            (TaskSpace::Position, true) => "li_han+task_damping",
+            (TaskSpace::Pose, true) => "li_han_pose+task_damping",
+        };
+        let info = ControllerInfo::new(
+            name,
+            n,
+            config.period,
+            ReferenceKind::Cartesian,
+            Actuation::Torque,
+        )?;
         let kin = TaskKinematics::new(model, config.tip, config.space)?;
         Ok(LiHanController {
             kin,
             gravity_model,
             use_kinematic_gravity,
-            period,
+            info,
             position_gain: config.position_gain,
             orientation_gain: config.orientation_gain,
             joint_damping,
             task_damping,
-            n,
         })
     }
 
@@ -244,25 +256,8 @@ pub fn lyapunov(
 }
 
 impl Controller for LiHanController {
-    fn name(&self) -> &str {
-        match (self.kin.space, self.task_damping > 0.0) {
-            (TaskSpace::Position, false) => "li_han",
-            (TaskSpace::Pose, false) => "li_han_pose",
-            (TaskSpace::Position, true) => "li_han+task_damping",
-            (TaskSpace::Pose, true) => "li_han_pose+task_damping",
-        }
-    }
-    fn dof(&self) -> usize {
-        self.n
-    }
-    fn period(&self) -> f64 {
-        self.period
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        ReferenceKind::Cartesian
-    }
-    fn output_kind(&self) -> Actuation {
-        Actuation::Torque
+    fn info(&self) -> &ControllerInfo {
+        &self.info
     }
     fn reset(&mut self) {
         self.kin.error.fill(0.0);
@@ -275,8 +270,8 @@ impl Controller for LiHanController {
     ) -> Result<(), ControlError> {
         util::zeroed_on_error(command, |command| {
             let t = measurement.t;
-            util::check_command(command, self.n)?;
-            util::check_measurement(measurement, self.n)?;
+            util::check_command(command, self.info.dof())?;
+            util::check_measurement(measurement, self.info.dof())?;
             let target = *self.kin.target(t, reference)?;
             self.kin.update(measurement, &target)?;
 

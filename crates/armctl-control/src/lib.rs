@@ -64,7 +64,9 @@ pub use baselines::{
     ComputedTorque, JointPd, OperationalSpace, OperationalSpaceConfig, ResolvedRate, ResolvedRateConfig,
 };
 pub use cartesian::TaskSpace;
-pub use interface::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
+pub use interface::{
+    Actuation, ControlError, Controller, ControllerInfo, Measurement, Reference, ReferenceKind,
+};
 pub use li_han::{lyapunov, GravityCompensation, LiHanConfig, LiHanController, LiHanGain, Lyapunov};
 pub use motor::{InverseMotorTerms, MotorParameters, MotorPreset, TorqueToVoltage, VoltageToTorque};
 pub use reset::ResetSchedule;

@@ -6,7 +6,7 @@
 //! every pass, to measure what the estimates carried over (Koivo–Guo,
 //! "memorises the parameter values along a trajectory").
 
-use crate::interface::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
+use crate::interface::{ControlError, Controller, ControllerInfo, Measurement, Reference};
 
 /// Resets `inner` the first time a sample's time reaches each of the
 /// `times` (s, measurement clock). Everything else is `inner`'s; `step`
@@ -51,20 +51,8 @@ impl<C: Controller> ResetSchedule<C> {
 }
 
 impl<C: Controller> Controller for ResetSchedule<C> {
-    fn name(&self) -> &str {
-        self.inner.name()
-    }
-    fn dof(&self) -> usize {
-        self.inner.dof()
-    }
-    fn period(&self) -> f64 {
-        self.inner.period()
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        self.inner.reference_kind()
-    }
-    fn output_kind(&self) -> Actuation {
-        self.inner.output_kind()
+    fn info(&self) -> &ControllerInfo {
+        self.inner.info()
     }
     fn reset(&mut self) {
         self.inner.reset();
@@ -78,7 +66,7 @@ impl<C: Controller> Controller for ResetSchedule<C> {
         command: &mut [f64],
     ) -> Result<(), ControlError> {
         // Half a period of slack: sample times are k·T in floating point.
-        let slack = 0.5 * self.inner.period();
+        let slack = 0.5 * self.inner.info().period();
         let mut due = false;
         while self.next < self.times.len() && measurement.t >= self.times[self.next] - slack {
             due = true;
@@ -104,24 +92,20 @@ impl<C: Controller> Controller for ResetSchedule<C> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::interface::{Actuation, ReferenceKind};
 
     /// Counts steps since its last reset.
-    struct Counter(f64);
+    struct Counter(f64, ControllerInfo);
+    impl Counter {
+        fn new() -> Self {
+            let info =
+                ControllerInfo::new("counter", 1, 0.01, ReferenceKind::Joint, Actuation::Torque).unwrap();
+            Counter(0.0, info)
+        }
+    }
     impl Controller for Counter {
-        fn name(&self) -> &str {
-            "counter"
-        }
-        fn dof(&self) -> usize {
-            1
-        }
-        fn period(&self) -> f64 {
-            0.01
-        }
-        fn reference_kind(&self) -> ReferenceKind {
-            ReferenceKind::Joint
-        }
-        fn output_kind(&self) -> Actuation {
-            Actuation::Torque
+        fn info(&self) -> &ControllerInfo {
+            &self.1
         }
         fn reset(&mut self) {
             self.0 = 0.0;
@@ -135,7 +119,7 @@ mod tests {
 
     #[test]
     fn resets_once_at_each_time() {
-        let mut c = ResetSchedule::new(Counter(0.0), vec![0.05, 0.12]).unwrap();
+        let mut c = ResetSchedule::new(Counter::new(), vec![0.05, 0.12]).unwrap();
         let r = Reference {
             joint: None,
             cartesian: None,
@@ -160,8 +144,8 @@ mod tests {
 
     #[test]
     fn times_must_increase() {
-        assert!(ResetSchedule::new(Counter(0.0), vec![0.2, 0.1]).is_err());
-        assert!(ResetSchedule::new(Counter(0.0), vec![f64::NAN]).is_err());
-        assert!(ResetSchedule::new(Counter(0.0), vec![]).is_ok());
+        assert!(ResetSchedule::new(Counter::new(), vec![0.2, 0.1]).is_err());
+        assert!(ResetSchedule::new(Counter::new(), vec![f64::NAN]).is_err());
+        assert!(ResetSchedule::new(Counter::new(), vec![]).is_ok());
     }
 }

@@ -23,7 +23,9 @@
 //! controller with adaptation off (a fixed-model passivity-based law).
 //! Every step is allocation-free.
 
-use crate::interface::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
+use crate::interface::{
+    Actuation, ControlError, Controller, ControllerInfo, Measurement, Reference, ReferenceKind,
+};
 use crate::util;
 use armctl_dynamics::{self as dynamics, Data, JointTerms, Model};
 use armctl_trajectory::JointSample;
@@ -163,7 +165,7 @@ impl Law {
 #[derive(Debug, Clone)]
 pub struct SlotineLi {
     law: Law,
-    period: f64,
+    info: ControllerInfo,
     theta: Vec<f64>,
     theta0: Vec<f64>,
     theta_dot: Vec<f64>,
@@ -231,7 +233,13 @@ impl SlotineLi {
                 s: vec![0.0; n],
                 model,
             },
-            period: util::period(config.period)?,
+            info: ControllerInfo::new(
+                "slotine_li",
+                n,
+                config.period,
+                ReferenceKind::Joint,
+                Actuation::Torque,
+            )?,
             theta: theta0.clone(),
             theta_dot: vec![0.0; p],
             theta0,
@@ -383,20 +391,8 @@ fn check_state(q: &[f64], qd: &[f64], r: &JointSample, n: usize) -> Result<(), C
 }
 
 impl Controller for SlotineLi {
-    fn name(&self) -> &str {
-        "slotine_li"
-    }
-    fn dof(&self) -> usize {
-        self.law.model.nv()
-    }
-    fn period(&self) -> f64 {
-        self.period
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        ReferenceKind::Joint
-    }
-    fn output_kind(&self) -> Actuation {
-        Actuation::Torque
+    fn info(&self) -> &ControllerInfo {
+        &self.info
     }
     fn reset(&mut self) {
         self.theta.copy_from_slice(&self.theta0);
@@ -409,7 +405,7 @@ impl Controller for SlotineLi {
     ) -> Result<(), ControlError> {
         // on any error the command is left all zeros (`Controller::step`)
         util::zeroed_on_error(command, |command| {
-            let n = self.dof();
+            let n = self.info.dof();
             util::check_command(command, n)?;
             util::check_measurement(m, n)?;
             let r = util::joint_reference(reference, n)?;
@@ -426,7 +422,7 @@ impl Controller for SlotineLi {
                 return Err(ControlError::NonFiniteAdaptation { t: m.t, parameter: c });
             }
             for (th, d) in self.theta.iter_mut().zip(&self.theta_dot) {
-                *th += self.period * d;
+                *th += self.info.period() * d;
             }
             Ok(())
         })

@@ -40,8 +40,8 @@ fn reference(k: usize) -> Reference {
 
 /// Steps `c` 50 times to warm up, then counts allocations over 200 steps.
 fn allocations_per_run(c: &mut dyn Controller) -> usize {
-    let mut command = vec![0.0; c.dof()];
-    let applied = vec![1.0; c.dof()];
+    let mut command = vec![0.0; c.info().dof()];
+    let applied = vec![1.0; c.info().dof()];
     let ms: Vec<Measurement> = (0..250).map(measurement).collect();
     let rs: Vec<Reference> = (0..250).map(reference).collect();
     for k in 0..50 {
@@ -159,7 +159,7 @@ fn every_controller_steps_without_allocating() {
         TorqueToVoltage::new(inner, motors, InverseMotorTerms::default(), 40.0).unwrap(),
     ));
     for c in controllers.iter_mut() {
-        let name = c.name().to_string();
+        let name = c.info().name().to_string();
         let count = allocations_per_run(c.as_mut());
         assert_eq!(count, 0, "{name} allocated {count} times in 200 steps");
     }

@@ -249,7 +249,7 @@ fn voltage_adapter_delivers_the_inner_torque_through_the_motor() {
     };
     let mut c =
         TorqueToVoltage::new(inner, vec![motor; 6], InverseMotorTerms::default(), f64::INFINITY).unwrap();
-    assert_eq!(c.output_kind(), Actuation::Voltage);
+    assert_eq!(c.info().output(), Actuation::Voltage);
     let qd = [0.1, -0.2, 0.0, 0.3, 0.0, -0.1];
     let mut js = JointSample::zeros(6);
     js.q = DVector::from_column_slice(&[0.35, -0.5, 0.8, 0.5, -0.4, 0.6]);
@@ -763,23 +763,30 @@ fn block_stc_weight_readings_against_the_siso_law() {
 struct Recorder {
     tau: Vec<f64>,
     told: Vec<f64>,
+    info: ControllerInfo,
+}
+
+impl Recorder {
+    fn new(tau: Vec<f64>) -> Self {
+        let info = ControllerInfo::new(
+            "recorder",
+            tau.len(),
+            0.001,
+            ReferenceKind::Joint,
+            Actuation::Torque,
+        )
+        .unwrap();
+        Recorder {
+            told: vec![f64::NAN; tau.len()],
+            tau,
+            info,
+        }
+    }
 }
 
 impl Controller for Recorder {
-    fn name(&self) -> &str {
-        "recorder"
-    }
-    fn dof(&self) -> usize {
-        self.tau.len()
-    }
-    fn period(&self) -> f64 {
-        0.001
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        ReferenceKind::Joint
-    }
-    fn output_kind(&self) -> Actuation {
-        Actuation::Torque
+    fn info(&self) -> &ControllerInfo {
+        &self.info
     }
     fn reset(&mut self) {}
     fn step(&mut self, _: &Measurement, _: &Reference, command: &mut [f64]) -> Result<(), ControlError> {
@@ -820,10 +827,7 @@ fn voltage_adapter_reports_the_applied_torque_through_its_own_inverse() {
             rotor_inertia,
             friction,
         };
-        let inner = Recorder {
-            tau: tau.clone(),
-            told: vec![f64::NAN; 3],
-        };
+        let inner = Recorder::new(tau.clone());
         let mut c = TorqueToVoltage::new(inner, vec![motor; 3], terms, f64::INFINITY).unwrap();
         let mut v = [0.0; 3];
         c.step(&meas(&[0.0; 3], &qd), &r, &mut v).unwrap();
@@ -837,10 +841,7 @@ fn voltage_adapter_reports_the_applied_torque_through_its_own_inverse() {
             );
         }
         // Clamped: the reported torque maps back to the limit voltage.
-        let inner = Recorder {
-            tau: vec![300.0, -300.0, 0.5],
-            told: vec![f64::NAN; 3],
-        };
+        let inner = Recorder::new(vec![300.0, -300.0, 0.5]);
         let mut c = TorqueToVoltage::new(inner, vec![motor; 3], terms, 10.0).unwrap();
         c.step(&meas(&[0.0; 3], &qd), &r, &mut v).unwrap();
         assert_eq!(v[0].abs(), 10.0);

@@ -116,7 +116,7 @@ proptest! {
                 cmd.iter_mut().for_each(|c| *c = f64::NAN);
                 match c.step(&m, &r, &mut cmd) {
                     Ok(()) => {
-                        prop_assert!(cmd.iter().all(|v| v.is_finite()), "{}: {:?}", c.name(), cmd);
+                        prop_assert!(cmd.iter().all(|v| v.is_finite()), "{}: {:?}", c.info().name(), cmd);
                         c.applied(&cmd);
                     }
                     Err(e) => {
@@ -127,4 +127,60 @@ proptest! {
             }
         }
     }
+}
+
+/// Every built-in controller and both adapters, used on their own (no
+/// runner to check lengths first), refuse a wrong-length command or
+/// measurement with a typed `DimensionMismatch` and leave the command all
+/// zeros; their `info()` names six joints and a positive period.
+#[test]
+fn wrong_lengths_are_typed_errors_outside_a_runner() {
+    let mut all = all_controllers(1e-3);
+    let motors = MotorPreset::Puma560.motors();
+    let stc = SisoStc::new(6, SisoStcConfig::guarded(0.016, 6)).unwrap();
+    all.push(Box::new(VoltageToTorque::new(stc, motors.clone()).unwrap()));
+    let pd = JointPd::new(1e-3, &[10.0; 6], &[1.0; 6]).unwrap();
+    all.push(Box::new(
+        TorqueToVoltage::new(pd, motors, InverseMotorTerms::default(), f64::INFINITY).unwrap(),
+    ));
+    let r = Reference {
+        joint: Some(JointSample::zeros(6)),
+        cartesian: Some(CartesianSample::at_rest(Vector3::new(0.3, 0.2, 0.1))),
+    };
+    for mut c in all {
+        let info = c.info().clone();
+        assert_eq!(info.dof(), 6, "{}", info.name());
+        assert!(info.period() > 0.0 && info.period().is_finite());
+        // (command length, measurement length, the wrong one)
+        for (command, measured, got) in [(5, 6, 5), (6, 7, 7)] {
+            let mut cmd = vec![f64::NAN; command];
+            let e = c.step(&Measurement::zeros(measured), &r, &mut cmd);
+            assert!(
+                matches!(e, Err(ControlError::DimensionMismatch { expected: 6, got: g, .. }) if g == got),
+                "{}: {e:?}",
+                info.name()
+            );
+            assert!(cmd.iter().all(|&v| v == 0.0), "{}: {cmd:?}", info.name());
+        }
+    }
+}
+
+/// `ControllerInfo::new` refuses a period that is not finite and positive;
+/// an adapter's info keeps dof, period and reference kind.
+#[test]
+fn controller_info_validates_its_period() {
+    for bad in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+        let e = ControllerInfo::new("x", 2, bad, ReferenceKind::Joint, Actuation::Torque);
+        assert!(
+            matches!(&e, Err(ControlError::InvalidParameter { name, .. }) if name == "period"),
+            "{bad}: {e:?}"
+        );
+    }
+    let info = ControllerInfo::new("x", 2, 0.01, ReferenceKind::Cartesian, Actuation::Torque).unwrap();
+    let a = info.adapted("x+motor", Actuation::Voltage);
+    assert_eq!((a.name(), a.dof(), a.period()), ("x+motor", 2, 0.01));
+    assert_eq!(
+        (a.reference(), a.output()),
+        (ReferenceKind::Cartesian, Actuation::Voltage)
+    );
 }

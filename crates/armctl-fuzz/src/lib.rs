@@ -235,7 +235,7 @@ pub fn scenario(data: &[u8]) {
             let runner = &built.runner;
             let duration = runner.config().duration;
             assert!(duration.is_finite() && duration >= 0.0, "duration {duration}");
-            let expected = (duration / runner.controller.period() + 1e-9).floor() + 1.0;
+            let expected = (duration / runner.controller.info().period() + 1e-9).floor() + 1.0;
             assert_eq!(runner.samples() as f64, expected, "samples of a {duration} s run");
             assert_eq!(
                 runner.log_columns().len(),

@@ -229,7 +229,7 @@ impl Summariser {
             p: runner.controller.parameter_names().len(),
         };
         let prismatic: Vec<bool> = (0..n).map(|i| runner.plant.is_prismatic(i)).collect();
-        let period = runner.controller.period();
+        let period = runner.controller.info().period();
         let acc = |t0: f64, t1: f64| MetricsAccumulator::new(layout, &prismatic, period, t0, t1);
         let half = 0.5 * runner.config().duration;
         let part = |p: &Part| WindowAccumulator {

@@ -3,7 +3,9 @@
 //! — with its own typed settings, the shared `[controller]` keys (period,
 //! adapter) and every check of the built-in controllers.
 
-use armctl_control::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
+use armctl_control::{
+    Actuation, ControlError, Controller, ControllerInfo, Measurement, Reference, ReferenceKind,
+};
 use armctl_scenario::{
     error_chain, load_str, BoxedController, Builder, ControllerContext, RunStatus, ScenarioError,
 };
@@ -21,8 +23,7 @@ struct PdSettings {
 /// The user's controller: τ = K (q_ref − q) + D (q̇_ref − q̇) + g(q), with
 /// g from the model the scenario gives it.
 struct UserPd {
-    period: f64,
-    dof: usize,
+    info: ControllerInfo,
     k: f64,
     d: f64,
     model: armctl_dynamics::Model,
@@ -30,20 +31,8 @@ struct UserPd {
 }
 
 impl Controller for UserPd {
-    fn name(&self) -> &str {
-        "user_pd"
-    }
-    fn dof(&self) -> usize {
-        self.dof
-    }
-    fn period(&self) -> f64 {
-        self.period
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        ReferenceKind::Joint
-    }
-    fn output_kind(&self) -> Actuation {
-        Actuation::Torque
+    fn info(&self) -> &ControllerInfo {
+        &self.info
     }
     fn reset(&mut self) {}
     fn step(&mut self, m: &Measurement, r: &Reference, command: &mut [f64]) -> Result<(), ControlError> {
@@ -52,7 +41,7 @@ impl Controller for UserPd {
         })?;
         let g = armctl_dynamics::gravity(&self.model, &mut self.data, m.q.as_slice())
             .map_err(|source| ControlError::Model { t: m.t, source })?;
-        for j in 0..self.dof {
+        for j in 0..self.info.dof() {
             command[j] = self.k * (r.q[j] - m.q[j]) + self.d * (r.qd[j] - m.qd[j]) + g[j];
         }
         Ok(())
@@ -67,9 +56,15 @@ fn factory(
     if !(s.stiffness > 0.0 && s.damping >= 0.0) {
         return Err(format!("gains must be positive, got {} and {}", s.stiffness, s.damping).into());
     }
+    let info = ControllerInfo::new(
+        "user_pd",
+        ctx.model.nv(),
+        ctx.period,
+        ReferenceKind::Joint,
+        Actuation::Torque,
+    )?;
     Ok(Box::new(UserPd {
-        period: ctx.period,
-        dof: ctx.model.nv(),
+        info,
         k: s.stiffness,
         d: s.damping,
         model: ctx.model.clone(),

@@ -195,16 +195,19 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
     /// Checks dimensions, input kinds and timing; the plant's current state is the start.
     pub fn new(plant: P, controller: C, reference: R, config: RunConfig) -> Result<Self, SimError> {
         let n = plant.dof();
-        if controller.dof() != n {
+        // The controller's info is fixed for its life: checked here once,
+        // never per step.
+        let info = controller.info();
+        if info.dof() != n {
             return Err(SimError::DimensionMismatch {
-                what: format!("controller `{}` joints", controller.name()),
+                what: format!("controller `{}` joints", info.name()),
                 expected: n,
-                got: controller.dof(),
+                got: info.dof(),
             });
         }
-        if controller.output_kind() != plant.input_kind() {
+        if info.output() != plant.input_kind() {
             return Err(SimError::ActuationMismatch {
-                controller: controller.output_kind(),
+                controller: info.output(),
                 plant: plant.input_kind(),
             });
         }
@@ -217,22 +220,22 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
                 });
             }
         }
-        match controller.reference_kind() {
+        match info.reference() {
             armctl_control::ReferenceKind::Joint if reference.joint_dof().is_none() => {
                 return Err(invalid(
                     "reference",
-                    format!("controller `{}` needs a joint reference", controller.name()),
+                    format!("controller `{}` needs a joint reference", info.name()),
                 ))
             }
             armctl_control::ReferenceKind::Cartesian if !reference.has_cartesian() => {
                 return Err(invalid(
                     "reference",
-                    format!("controller `{}` needs a Cartesian reference", controller.name()),
+                    format!("controller `{}` needs a Cartesian reference", info.name()),
                 ))
             }
             _ => {}
         }
-        let plan = StepPlan::new(controller.period(), config.dt, config.allow_fractional_period)?;
+        let plan = StepPlan::new(info.period(), config.dt, config.allow_fractional_period)?;
         if !(config.duration.is_finite() && config.duration >= 0.0) {
             return Err(invalid(
                 "duration",
@@ -245,7 +248,7 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
         if !(config.max_speed > 0.0 && config.max_position > 0.0) {
             return Err(invalid("divergence thresholds", "must be > 0"));
         }
-        let samples = (config.duration / controller.period() + 1e-9).floor() as usize + 1;
+        let samples = (config.duration / info.period() + 1e-9).floor() as usize + 1;
         let param_names = controller.parameter_names();
         let layout = Layout {
             n,
@@ -338,8 +341,8 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
             (0..n).map(|i| self.plant.joint_name(i).to_string()).collect(),
             (0..n).map(|i| self.plant.is_prismatic(i)).collect(),
             &self.param_names,
-            self.controller.name().to_string(),
-            self.controller.period(),
+            self.controller.info().name().to_string(),
+            self.controller.info().period(),
             rows,
         );
         log.cartesian_reference = self.reference.has_cartesian();
@@ -383,7 +386,7 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
     ) -> Result<(), SimError> {
         let n = self.plant.dof();
         let l = log.layout;
-        let period = self.controller.period();
+        let period = self.controller.info().period();
         let dt = self.config.dt;
         let t_start = self.plant.time();
         self.held.fill(0.0);

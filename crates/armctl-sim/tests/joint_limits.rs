@@ -3,28 +3,24 @@
 //! past its limits; with T = dt every plant step is a logged sample, so the
 //! monitor's findings must equal what the log shows, joint by joint.
 
-use armctl_control::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
+use armctl_control::{
+    Actuation, ControlError, Controller, ControllerInfo, Measurement, Reference, ReferenceKind,
+};
 use armctl_dynamics::robots;
 use armctl_sim::{JointLimitMonitor, Plant, RigidBodyPlant, RunConfig, Runner, TrajectoryReference};
 use armctl_trajectory::JointSetpoint;
 
 /// Constant torque on joint 1, nothing elsewhere.
-struct Push(f64);
+struct Push(f64, ControllerInfo);
+impl Push {
+    fn new(torque: f64) -> Self {
+        let info = ControllerInfo::new("push", 6, 0.0025, ReferenceKind::Joint, Actuation::Torque).unwrap();
+        Push(torque, info)
+    }
+}
 impl Controller for Push {
-    fn name(&self) -> &str {
-        "push"
-    }
-    fn dof(&self) -> usize {
-        6
-    }
-    fn period(&self) -> f64 {
-        0.0025
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        ReferenceKind::Joint
-    }
-    fn output_kind(&self) -> Actuation {
-        Actuation::Torque
+    fn info(&self) -> &ControllerInfo {
+        &self.1
     }
     fn reset(&mut self) {}
     fn step(&mut self, _m: &Measurement, _r: &Reference, c: &mut [f64]) -> Result<(), ControlError> {
@@ -48,7 +44,7 @@ fn the_monitor_reports_what_the_log_shows() {
         .set_state(0.0, &[2.5, 0.3, -0.5, 0.0, 0.4, 0.0], &[0.0; 6])
         .unwrap();
     let reference = TrajectoryReference::joint(JointSetpoint::new(vec![0.0; 6]).unwrap());
-    let mut runner = Runner::new(plant, Push(20.0), reference, RunConfig::new(0.0025, 1.5))
+    let mut runner = Runner::new(plant, Push::new(20.0), reference, RunConfig::new(0.0025, 1.5))
         .unwrap()
         .with_joint_limits(monitor)
         .unwrap();
@@ -88,7 +84,7 @@ fn the_monitor_reports_what_the_log_shows() {
 fn a_monitor_for_another_robot_is_rejected() {
     let plant = RigidBodyPlant::torque_driven(robots::puma560()).unwrap();
     let reference = TrajectoryReference::joint(JointSetpoint::new(vec![0.0; 6]).unwrap());
-    let runner = Runner::new(plant, Push(0.0), reference, RunConfig::new(0.0025, 0.1)).unwrap();
+    let runner = Runner::new(plant, Push::new(0.0), reference, RunConfig::new(0.0025, 0.1)).unwrap();
     let three = JointLimitMonitor::for_model(&robots::li_han_3dof());
     assert!(runner.with_joint_limits(three).is_err());
 }

@@ -3,7 +3,9 @@
 //! one-sample computation delay shifts the applied input by one sample,
 //! and sensor noise has the configured spread.
 
-use armctl_control::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
+use armctl_control::{
+    Actuation, ControlError, Controller, ControllerInfo, Measurement, Reference, ReferenceKind,
+};
 use armctl_dynamics::{crba, gravity, robots};
 use armctl_sim::drive::JointDrive;
 use armctl_sim::reference::TrajectoryReference;
@@ -32,22 +34,17 @@ fn mass_scale_scales_inertia_and_gravity() {
 /// to see when it is applied.
 struct Counter {
     k: f64,
+    info: ControllerInfo,
+}
+impl Counter {
+    fn new() -> Self {
+        let info = ControllerInfo::new("counter", 2, 0.01, ReferenceKind::Joint, Actuation::Torque).unwrap();
+        Counter { k: 0.0, info }
+    }
 }
 impl Controller for Counter {
-    fn name(&self) -> &str {
-        "counter"
-    }
-    fn dof(&self) -> usize {
-        2
-    }
-    fn period(&self) -> f64 {
-        0.01
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        ReferenceKind::Joint
-    }
-    fn output_kind(&self) -> Actuation {
-        Actuation::Torque
+    fn info(&self) -> &ControllerInfo {
+        &self.info
     }
     fn reset(&mut self) {
         self.k = 0.0;
@@ -72,7 +69,7 @@ fn delay_applies_the_previous_command() {
         let mut cfg = RunConfig::new(0.0025, 0.05);
         cfg.delay_samples = delay;
         let reference = TrajectoryReference::joint(JointSetpoint::new(vec![0.0, 0.0]).unwrap());
-        let mut r = Runner::new(one_joint(), Counter { k: 0.0 }, reference, cfg).unwrap();
+        let mut r = Runner::new(one_joint(), Counter::new(), reference, cfg).unwrap();
         let log = r.run().unwrap();
         let l = log.layout;
         for k in 0..log.len() {

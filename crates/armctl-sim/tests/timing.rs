@@ -3,7 +3,9 @@
 //! one shorter one (RK4: four evaluations each), and the number of samples
 //! is ⌊duration/T⌋ + 1.
 
-use armctl_control::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
+use armctl_control::{
+    Actuation, ControlError, Controller, ControllerInfo, Measurement, Reference, ReferenceKind,
+};
 use armctl_dynamics::robots;
 use armctl_sim::reference::TrajectoryReference;
 use armctl_sim::runner::Observer;
@@ -11,22 +13,15 @@ use armctl_sim::{Plant, RigidBodyPlant, RunConfig, Runner};
 use armctl_trajectory::JointSetpoint;
 use proptest::prelude::*;
 
-struct Zero(f64);
+struct Zero(ControllerInfo);
+impl Zero {
+    fn new(period: f64) -> Self {
+        Zero(ControllerInfo::new("zero", 2, period, ReferenceKind::Joint, Actuation::Torque).unwrap())
+    }
+}
 impl Controller for Zero {
-    fn name(&self) -> &str {
-        "zero"
-    }
-    fn dof(&self) -> usize {
-        2
-    }
-    fn period(&self) -> f64 {
-        self.0
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        ReferenceKind::Joint
-    }
-    fn output_kind(&self) -> Actuation {
-        Actuation::Torque
+    fn info(&self) -> &ControllerInfo {
+        &self.0
     }
     fn reset(&mut self) {}
     fn step(&mut self, _m: &Measurement, _r: &Reference, c: &mut [f64]) -> Result<(), ControlError> {
@@ -51,7 +46,7 @@ proptest! {
         let model = robots::planar_2r(1.0, 1.0, 1.0, 1.0);
         let plant = RigidBodyPlant::torque_driven(model).unwrap();
         let reference = TrajectoryReference::joint(JointSetpoint::new(vec![0.0, 0.0]).unwrap());
-        let mut r = Runner::new(plant, Zero(period), reference, RunConfig::new(dt, duration)).unwrap();
+        let mut r = Runner::new(plant, Zero::new(period), reference, RunConfig::new(dt, duration)).unwrap();
         let plan = r.step_plan();
         prop_assert!(plan.remainder >= 0.0 && plan.remainder < dt);
         prop_assert!((plan.full as f64 * dt + plan.remainder - period).abs() < 1e-12);

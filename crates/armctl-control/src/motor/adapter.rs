@@ -15,7 +15,7 @@
 //! voltage plant.
 
 use super::{InverseMotorTerms, MotorParameters};
-use crate::interface::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
+use crate::interface::{Actuation, ControlError, Controller, ControllerInfo, Measurement, Reference};
 use crate::util;
 
 /// Wraps a torque controller so that it drives a voltage plant through the
@@ -30,7 +30,7 @@ pub struct TorqueToVoltage<C> {
     last_qd: Vec<f64>,
     /// The q̈ the last step's inverse model used (reference q̈, or 0).
     last_qdd: Vec<f64>,
-    name: String,
+    info: ControllerInfo,
 }
 
 impl<C: Controller> TorqueToVoltage<C> {
@@ -42,13 +42,13 @@ impl<C: Controller> TorqueToVoltage<C> {
         terms: InverseMotorTerms,
         voltage_limit: f64,
     ) -> Result<Self, ControlError> {
-        if inner.output_kind() != Actuation::Torque {
+        if inner.info().output() != Actuation::Torque {
             return Err(ControlError::InvalidParameter {
                 name: "inner".to_string(),
                 reason: "the voltage adapter wraps a torque controller".to_string(),
             });
         }
-        let n = inner.dof();
+        let n = inner.info().dof();
         if motors.len() != n {
             return Err(ControlError::DimensionMismatch {
                 what: "motors".to_string(),
@@ -65,7 +65,9 @@ impl<C: Controller> TorqueToVoltage<C> {
                 reason: format!("must be positive (or infinite), got {voltage_limit}"),
             });
         }
-        let name = format!("{}+motor", inner.name());
+        let info = inner
+            .info()
+            .adapted(format!("{}+motor", inner.info().name()), Actuation::Voltage);
         Ok(TorqueToVoltage {
             inner,
             motors,
@@ -74,7 +76,7 @@ impl<C: Controller> TorqueToVoltage<C> {
             torque: vec![0.0; n],
             last_qd: vec![0.0; n],
             last_qdd: vec![0.0; n],
-            name,
+            info,
         })
     }
 
@@ -90,20 +92,8 @@ impl<C: Controller> TorqueToVoltage<C> {
 }
 
 impl<C: Controller> Controller for TorqueToVoltage<C> {
-    fn name(&self) -> &str {
-        &self.name
-    }
-    fn dof(&self) -> usize {
-        self.inner.dof()
-    }
-    fn period(&self) -> f64 {
-        self.inner.period()
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        self.inner.reference_kind()
-    }
-    fn output_kind(&self) -> Actuation {
-        Actuation::Voltage
+    fn info(&self) -> &ControllerInfo {
+        &self.info
     }
     fn reset(&mut self) {
         self.inner.reset();
@@ -117,22 +107,25 @@ impl<C: Controller> Controller for TorqueToVoltage<C> {
         reference: &Reference,
         command: &mut [f64],
     ) -> Result<(), ControlError> {
-        let n = self.dof();
-        util::check_command(command, n)?;
-        util::check_measurement(measurement, n)?;
-        self.inner.step(measurement, reference, &mut self.torque)?;
-        for j in 0..n {
-            let qd = measurement.qd[j];
-            let qdd = match &reference.joint {
-                Some(s) if s.qdd.len() == n => s.qdd[j],
-                _ => 0.0,
-            };
-            let v = self.motors[j].voltage_for_torque(self.torque[j], qd, qdd, self.terms);
-            command[j] = v.clamp(-self.voltage_limit, self.voltage_limit);
-            self.last_qd[j] = qd;
-            self.last_qdd[j] = qdd;
-        }
-        util::check_finite_command(measurement.t, command)
+        // on any error the command is left all zeros (`Controller::step`)
+        util::zeroed_on_error(command, |command| {
+            let n = self.info.dof();
+            util::check_command(command, n)?;
+            util::check_measurement(measurement, n)?;
+            self.inner.step(measurement, reference, &mut self.torque)?;
+            for j in 0..n {
+                let qd = measurement.qd[j];
+                let qdd = match &reference.joint {
+                    Some(s) if s.qdd.len() == n => s.qdd[j],
+                    _ => 0.0,
+                };
+                let v = self.motors[j].voltage_for_torque(self.torque[j], qd, qdd, self.terms);
+                command[j] = v.clamp(-self.voltage_limit, self.voltage_limit);
+                self.last_qd[j] = qd;
+                self.last_qdd[j] = qdd;
+            }
+            util::check_finite_command(measurement.t, command)
+        })
     }
     /// Tells the inner controller the torque the applied voltage stands for,
     /// through the exact inverse of the map the last step used
@@ -145,7 +138,7 @@ impl<C: Controller> Controller for TorqueToVoltage<C> {
     /// reported τ + G² Jm q̈_d — and −G τ_f with friction compensation off —
     /// as "applied" even when nothing saturated.)
     fn applied(&mut self, applied: &[f64]) {
-        let n = self.dof().min(applied.len());
+        let n = self.info.dof().min(applied.len());
         for j in 0..n {
             if applied[j].is_finite() {
                 self.torque[j] = self.motors[j].torque_for_voltage(
@@ -173,20 +166,20 @@ pub struct VoltageToTorque<C> {
     inner: C,
     motors: Vec<MotorParameters>,
     voltage: Vec<f64>,
-    name: String,
+    info: ControllerInfo,
 }
 
 impl<C: Controller> VoltageToTorque<C> {
     /// Wraps `inner` (which must output voltages) with one motor (amplifier
     /// model) per joint.
     pub fn new(inner: C, motors: Vec<MotorParameters>) -> Result<Self, ControlError> {
-        if inner.output_kind() != Actuation::Voltage {
+        if inner.info().output() != Actuation::Voltage {
             return Err(ControlError::InvalidParameter {
                 name: "inner".into(),
                 reason: "the voltage-to-torque adapter wraps a voltage controller".into(),
             });
         }
-        let n = inner.dof();
+        let n = inner.info().dof();
         if motors.len() != n {
             return Err(ControlError::DimensionMismatch {
                 what: "motors".into(),
@@ -197,12 +190,14 @@ impl<C: Controller> VoltageToTorque<C> {
         for (j, m) in motors.iter().enumerate() {
             m.validate(j)?;
         }
-        let name = format!("{}+amplifier", inner.name());
+        let info = inner
+            .info()
+            .adapted(format!("{}+amplifier", inner.info().name()), Actuation::Torque);
         Ok(VoltageToTorque {
             inner,
             motors,
             voltage: vec![0.0; n],
-            name,
+            info,
         })
     }
     /// The wrapped voltage controller.
@@ -212,20 +207,8 @@ impl<C: Controller> VoltageToTorque<C> {
 }
 
 impl<C: Controller> Controller for VoltageToTorque<C> {
-    fn name(&self) -> &str {
-        &self.name
-    }
-    fn dof(&self) -> usize {
-        self.inner.dof()
-    }
-    fn period(&self) -> f64 {
-        self.inner.period()
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        self.inner.reference_kind()
-    }
-    fn output_kind(&self) -> Actuation {
-        Actuation::Torque
+    fn info(&self) -> &ControllerInfo {
+        &self.info
     }
     fn reset(&mut self) {
         self.inner.reset();
@@ -237,11 +220,15 @@ impl<C: Controller> Controller for VoltageToTorque<C> {
         reference: &Reference,
         command: &mut [f64],
     ) -> Result<(), ControlError> {
-        self.inner.step(measurement, reference, &mut self.voltage)?;
-        for j in 0..command.len() {
-            command[j] = self.motors[j].torque_per_volt() * self.voltage[j];
-        }
-        Ok(())
+        // on any error the command is left all zeros (`Controller::step`)
+        util::zeroed_on_error(command, |command| {
+            util::check_command(command, self.info.dof())?;
+            self.inner.step(measurement, reference, &mut self.voltage)?;
+            for j in 0..command.len() {
+                command[j] = self.motors[j].torque_per_volt() * self.voltage[j];
+            }
+            Ok(())
+        })
     }
     /// Tells the inner controller the voltage that would have produced the
     /// applied torque.

@@ -5,7 +5,9 @@ use super::{
     estimation_error, floor_bound, joint_reference, koivo_guo_law, resolve_law, validate_common,
     velocity_reference, DegeneratePolicy, GainFloor, History, VelocityReference,
 };
-use crate::interface::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
+use crate::interface::{
+    Actuation, ControlError, Controller, ControllerInfo, Measurement, Reference, ReferenceKind,
+};
 use crate::util;
 use armctl_estimation::{
     CovarianceForm, DynRls, Guards, MultiOutputEstimator, RecursiveEstimator, Rls, Single, StructuredRls,
@@ -151,7 +153,7 @@ pub struct BlockStc<E: RecursiveEstimator = DynRls> {
     regressor: Vec<f64>,
     samples: u64,
     degenerate: u64,
-    n: usize,
+    info: ControllerInfo,
 }
 
 impl BlockStc {
@@ -252,7 +254,13 @@ impl<F: CovarianceForm<Dyn>> BlockStc<Rls<Dyn, F, Single>> {
             samples: 0,
             degenerate: 0,
             membership,
-            n,
+            info: ControllerInfo::new(
+                "koivo_guo_block",
+                n,
+                config.period,
+                ReferenceKind::Joint,
+                Actuation::Voltage,
+            )?,
             cfg: config,
         })
     }
@@ -281,25 +289,13 @@ impl<E: RecursiveEstimator> BlockStc<E> {
 }
 
 impl<E: RecursiveEstimator + Clone> Controller for BlockStc<E> {
-    fn name(&self) -> &str {
-        "koivo_guo_block"
-    }
-    fn dof(&self) -> usize {
-        self.n
-    }
-    fn period(&self) -> f64 {
-        self.cfg.period
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        ReferenceKind::Joint
-    }
-    fn output_kind(&self) -> Actuation {
-        Actuation::Voltage
+    fn info(&self) -> &ControllerInfo {
+        &self.info
     }
     fn reset(&mut self) {
         self.estimator.clone_from(&self.initial);
         self.history.iter_mut().for_each(|h| *h = History::default());
-        for j in 0..self.n {
+        for j in 0..self.info.dof() {
             self.b0_prev[j] = self.estimate(j).map_or(0.0, |p| p[self.b0_index(j)]);
         }
         self.samples = 0;
@@ -312,7 +308,7 @@ impl<E: RecursiveEstimator + Clone> Controller for BlockStc<E> {
         command: &mut [f64],
     ) -> Result<(), ControlError> {
         util::zeroed_on_error(command, |command| {
-            let (n, t, period) = (self.n, m.t, self.cfg.period);
+            let (n, t, period) = (self.info.dof(), m.t, self.cfg.period);
             util::check_command(command, n)?;
             util::check_measurement(m, n)?;
             let r = joint_reference(reference, n)?;
@@ -433,7 +429,7 @@ impl<E: RecursiveEstimator + Clone> Controller for BlockStc<E> {
     }
     fn parameter_names(&self) -> Vec<String> {
         let mut names = Vec::new();
-        for j in 0..self.n {
+        for j in 0..self.info.dof() {
             let (g, _) = self.membership[j];
             for &l in &self.cfg.groups[g] {
                 names.push(format!("joint{j}.a2[{l}]"));
@@ -446,7 +442,7 @@ impl<E: RecursiveEstimator + Clone> Controller for BlockStc<E> {
     }
     fn parameters(&self, out: &mut [f64]) {
         let mut i = 0;
-        for e in (0..self.n).filter_map(|j| self.estimator.output(j)) {
+        for e in (0..self.info.dof()).filter_map(|j| self.estimator.output(j)) {
             for &p in e.parameters() {
                 if i < out.len() {
                     out[i] = p;

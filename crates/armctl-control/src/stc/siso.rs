@@ -5,7 +5,9 @@ use super::{
     estimation_error, floor_bound, joint_reference, koivo_guo_law, resolve_law, validate_common,
     velocity_reference, DegeneratePolicy, EpsilonPolicy, GainFloor, History, VelocityReference,
 };
-use crate::interface::{Actuation, ControlError, Controller, Measurement, Reference, ReferenceKind};
+use crate::interface::{
+    Actuation, ControlError, Controller, ControllerInfo, Measurement, Reference, ReferenceKind,
+};
 use crate::util;
 use armctl_estimation::{CovarianceForm, FixedRls, Guards, RecursiveEstimator, Rls, Single};
 use nalgebra::Const;
@@ -115,7 +117,7 @@ pub struct SisoStc<E: RecursiveEstimator = FixedRls<4>> {
     raw: Vec<f64>,
     samples: u64,
     degenerate: u64,
-    n: usize,
+    info: ControllerInfo,
 }
 
 impl SisoStc {
@@ -200,7 +202,13 @@ impl<E: RecursiveEstimator + Clone> SisoStc<E> {
             raw: vec![0.0; n],
             samples: 0,
             degenerate: 0,
-            n,
+            info: ControllerInfo::new(
+                "koivo_guo_siso",
+                n,
+                config.period,
+                ReferenceKind::Joint,
+                Actuation::Voltage,
+            )?,
             cfg: config,
         })
     }
@@ -230,20 +238,8 @@ impl<E: RecursiveEstimator + Clone> SisoStc<E> {
 }
 
 impl<E: RecursiveEstimator + Clone> Controller for SisoStc<E> {
-    fn name(&self) -> &str {
-        "koivo_guo_siso"
-    }
-    fn dof(&self) -> usize {
-        self.n
-    }
-    fn period(&self) -> f64 {
-        self.cfg.period
-    }
-    fn reference_kind(&self) -> ReferenceKind {
-        ReferenceKind::Joint
-    }
-    fn output_kind(&self) -> Actuation {
-        Actuation::Voltage
+    fn info(&self) -> &ControllerInfo {
+        &self.info
     }
     fn reset(&mut self) {
         self.estimators.clone_from(&self.initial);
@@ -262,7 +258,7 @@ impl<E: RecursiveEstimator + Clone> Controller for SisoStc<E> {
         command: &mut [f64],
     ) -> Result<(), ControlError> {
         util::zeroed_on_error(command, |command| {
-            let (n, t, period) = (self.n, m.t, self.cfg.period);
+            let (n, t, period) = (self.info.dof(), m.t, self.cfg.period);
             util::check_command(command, n)?;
             util::check_measurement(m, n)?;
             let r = joint_reference(reference, n)?;
@@ -342,7 +338,7 @@ impl<E: RecursiveEstimator + Clone> Controller for SisoStc<E> {
         }
     }
     fn parameter_names(&self) -> Vec<String> {
-        (0..self.n)
+        (0..self.info.dof())
             .flat_map(|j| ["a2", "b0", "b1", "h"].map(move |p| format!("joint{j}.{p}")))
             .collect()
     }

@@ -76,7 +76,7 @@ pub(crate) fn build(
 ) -> Result<ReferenceParts, ScenarioError> {
     let n = nominal.nv();
     let s = &r.shared;
-    let reads = controller.reference_kind();
+    let reads = controller.info().reference();
     let mut refs = match hand_move(&r.path)? {
         Some((base, parts)) => {
             let (path, parts, repeats) = compose_hand(s, base, parts)?;
@@ -98,7 +98,7 @@ pub(crate) fn build(
         return Err(invalid(
             "reference.kind",
             Problem::NeedsHandPath {
-                controller: controller.name().to_string(),
+                controller: controller.info().name().to_string(),
             },
         ));
     }
