@@ -7,9 +7,13 @@
 //! line on the PUMA 560 in 1 s, held 0.5 s, with both the hand path and its
 //! IK joint reference provided — and must finish without divergence, with
 //! finite metrics, the hand brought near the end point, and the log sized as
-//! planned.
+//! planned. The same controllers also drive a plant of a user's own that
+//! implements only `Plant`'s five required methods and the tip pose.
 
+use armctl_dynamics::{aba, forward_kinematics, frame_pose, Data, Model};
 use armctl_scenario::{build, load_str, run_built};
+use armctl_sim::{Plant, PlantError, PlantIntrospection, Runner, SimError};
+use nalgebra::Isometry3;
 use std::path::Path;
 
 const PLANTS: &[(&str, &str)] = &[
@@ -179,4 +183,112 @@ fn a_mismatched_command_kind_without_adapter_is_refused_before_the_run() {
     let e = build(&load_str(&text, "t", Path::new(".")).unwrap()).expect_err("refused");
     let e = armctl_scenario::error_chain(&e);
     assert!(e.contains("outputs Torque but the plant takes Voltage"), "{e}");
+}
+
+/// A plant of one's own, as a user outside the workspace would write it:
+/// the rigid arm by ABA, semi-implicit Euler, perfect sensors. It
+/// implements the five required `Plant` methods and, of
+/// `PlantIntrospection`, only the tip pose (so the log has hand columns;
+/// energy and joint torques keep their defaults).
+struct UserArm {
+    model: Model,
+    data: Data,
+    t: f64,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+}
+
+impl Plant for UserArm {
+    fn time(&self) -> f64 {
+        self.t
+    }
+    fn q(&self) -> &[f64] {
+        &self.q
+    }
+    fn qd(&self) -> &[f64] {
+        &self.qd
+    }
+    fn set_state(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<(), SimError> {
+        self.t = t;
+        self.q.copy_from_slice(q);
+        self.qd.copy_from_slice(qd);
+        Ok(())
+    }
+    fn step(&mut self, input: &[f64], dt: f64) -> Result<(), PlantError> {
+        let qdd = aba(&self.model, &mut self.data, &self.q, &self.qd, input).map_err(PlantError::Dynamics)?;
+        for i in 0..self.q.len() {
+            self.qd[i] += dt * qdd[i];
+            self.q[i] += dt * self.qd[i];
+        }
+        self.t += dt;
+        Ok(())
+    }
+}
+
+impl PlantIntrospection for UserArm {
+    fn tip_pose_at(&mut self, q: &[f64]) -> Result<Option<Isometry3<f64>>, PlantError> {
+        forward_kinematics(&self.model, &mut self.data, q).map_err(PlantError::Dynamics)?;
+        let pose = frame_pose(&self.model, &self.data, self.model.tip()).map_err(PlantError::Dynamics)?;
+        Ok(Some(pose))
+    }
+    fn tip_pose(&mut self) -> Option<Isometry3<f64>> {
+        forward_kinematics(&self.model, &mut self.data, &self.q).ok()?;
+        frame_pose(&self.model, &self.data, self.model.tip()).ok()
+    }
+}
+
+/// Every controller (through its adapter where it outputs voltages) drives
+/// the user's own plant above through `Runner` — no `RigidBodyPlant`, no
+/// scenario plant: the controller and reference come from the same
+/// scenario as above, the plant is swapped in. Each run finishes with the
+/// hand near the end point; the columns the plant cannot fill are NaN.
+#[test]
+fn every_controller_runs_on_a_plant_of_ones_own() {
+    let mut failures = Vec::new();
+    for (kind, voltage, table) in CONTROLLERS {
+        let adapter = if *voltage {
+            "{ voltage_to_torque = { torque_per_volt = [5, 5, 5, 0.01, 0.01, 0.01] } }"
+        } else {
+            "\"none\""
+        };
+        let text = scenario(PLANTS[0].1, kind, adapter, &wrist_gains(table, 1e-3));
+        let built = build(&load_str(&text, kind, Path::new(".")).unwrap()).unwrap();
+        let config = *built.runner.config();
+        let model = built.true_model.clone();
+        let (plant, controller, reference) = built.runner.into_parts();
+        let mut arm = UserArm {
+            data: model.data(),
+            model,
+            t: 0.0,
+            q: vec![0.0; 6],
+            qd: vec![0.0; 6],
+        };
+        arm.set_state(0.0, plant.q(), plant.qd()).unwrap();
+        let mut runner = Runner::new(arm, controller, reference, config).unwrap();
+        let planned = runner.samples();
+        let log = match runner.run() {
+            Ok(log) => log,
+            Err(f) => {
+                failures.push(format!("{kind}: {}", armctl_scenario::error_chain(&f.error)));
+                continue;
+            }
+        };
+        let l = log.layout;
+        let last = log.row(log.len() - 1);
+        let hand: f64 = (0..3)
+            .map(|c| (last[l.tip() + c] - last[l.tipref() + c]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        if log.len() != planned || hand.is_nan() || hand >= 0.03 {
+            failures.push(format!(
+                "{kind}: {} of {planned} samples, final hand error {hand} m",
+                log.len()
+            ));
+        }
+        // no energy from this plant; its torques are its input (a torque plant)
+        assert!(last[l.energy()].is_nan(), "{kind}");
+        assert_eq!(&last[l.tau()..l.tau() + 6], &last[l.ua()..l.ua() + 6], "{kind}");
+        assert_eq!(log.joint_names[0], "joint 0", "{kind}");
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -18,7 +18,7 @@ use armctl_control::{
 };
 use armctl_dynamics::robots;
 use armctl_rng::Rng;
-use armctl_sim::{Integrator, JointDrive, Plant, RigidBodyPlant, SensorModel};
+use armctl_sim::{Integrator, JointDrive, Plant, PlantIntrospection, RigidBodyPlant, SensorModel};
 use armctl_trajectory::JointSample;
 use nalgebra::{DVector, Vector3};
 

@@ -13,7 +13,7 @@ use armctl_dynamics::{Data, Model};
 use armctl_sim::log::{Layout, Log};
 use armctl_sim::metrics::MetricsAccumulator;
 use armctl_sim::runner::Observer;
-use armctl_sim::{Metrics, Plant, SimError};
+use armctl_sim::{Metrics, Plant, PlantIntrospection, SimError};
 use serde::Serialize;
 use std::fmt;
 

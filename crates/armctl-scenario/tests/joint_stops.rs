@@ -1,7 +1,11 @@
 //! `[plant] joint_stops` in scenarios. Off by default: a scenario without
 //! it gives, bit for bit, the log it gave before stops existed (the digest
 //! was recorded from this scenario on the commit before the stop model
-//! landed, main 8dda66f; a change means the default plant changed). On, it
+//! landed, main 8dda66f; a change means the default plant changed). The
+//! digest also covers the warnings' text: it was re-recorded once, when
+//! the simulated-state warning switched to joints from 0 (arch4; the log
+//! part was checked unchanged against the old digest by hashing the new
+//! warnings with the old numbering). On, it
 //! holds a joint commanded past its limit near the limit; an unknown key
 //! inside it is refused with file:line:col, a bad value with the key.
 
@@ -60,6 +64,34 @@ fn digest(text: &str) -> (u64, f64) {
     (h, out.summary.max_joint_limit_violation)
 }
 
+/// The warnings say what the plant does at a limit: without stops it does
+/// not enforce them, with stops it holds the joint there. Joints from 0
+/// (docs/decisions.md), named.
+#[test]
+fn the_limit_warnings_depend_on_the_joint_stops() {
+    let warnings = |text: &str| {
+        let out = run(&load_str(text, "t.toml", Path::new(".")).unwrap()).unwrap();
+        out.summary.warnings
+    };
+    let free = warnings(BEYOND);
+    assert_eq!(free.len(), 2, "{free:?}");
+    assert!(free.iter().all(|w| w.contains("joint 4 `link5`")), "{free:?}");
+    assert!(
+        free.iter()
+            .all(|w| w.ends_with("the plant does not enforce joint limits")),
+        "{free:?}"
+    );
+    let stopped = warnings(&with_stops("{ stiffness = 2e4, damping = 100 }"));
+    assert_eq!(stopped.len(), 2, "{stopped:?}");
+    assert!(stopped
+        .iter()
+        .all(|w| w.contains("joint 4 `link5`") && w.contains("joint stops")));
+    assert!(
+        !stopped.iter().any(|w| w.contains("does not enforce")),
+        "{stopped:?}"
+    );
+}
+
 #[test]
 fn without_joint_stops_the_log_is_bit_identical_to_before() {
     let (h, violation) = digest(BEYOND);
@@ -68,7 +100,7 @@ fn without_joint_stops_the_log_is_bit_identical_to_before() {
     assert_eq!(h, GOLDEN, "digest {h:#018x}");
 }
 
-const GOLDEN: u64 = 0x4689_d34e_c131_e3d9;
+const GOLDEN: u64 = 0xbf2d_f866_2b16_5c3c;
 
 fn with_stops(stops: &str) -> String {
     BEYOND.replacen(

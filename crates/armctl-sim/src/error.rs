@@ -79,7 +79,7 @@ pub enum SimError {
         sample: u64,
         /// Joint index (0-based).
         joint: usize,
-        /// Joint name.
+        /// Joint name (empty when the plant names none).
         joint_name: String,
         /// The command.
         value: f64,
@@ -92,7 +92,7 @@ pub enum SimError {
         step: u64,
         /// Joint index (0-based).
         joint: usize,
-        /// Joint name.
+        /// Joint name (empty when the plant names none).
         joint_name: String,
         /// What was detected (`non-finite position`, `velocity above limit`, ...).
         what: String,
@@ -152,11 +152,26 @@ impl std::error::Error for PlantError {
     }
 }
 
+/// "joint 3 `elbow`", or "joint 3" for a plant that names no joints
+/// (joints from 0, as in the log: docs/decisions.md).
+struct JointLabel<'a>(usize, &'a str);
+
+impl fmt::Display for JointLabel<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.1 {
+            "" => write!(f, "joint {}", self.0),
+            name => write!(f, "joint {} `{name}`", self.0),
+        }
+    }
+}
+
 impl fmt::Display for SimError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             SimError::InvalidSetting { what, reason } => write!(f, "invalid setting `{what}`: {reason}"),
-            SimError::Motor { joint, joint_name, .. } => {
+            SimError::Motor {
+                joint, joint_name, ..
+            } => {
                 write!(f, "invalid motor of joint {joint} `{joint_name}`")
             }
             SimError::ActuationMismatch { controller, plant } => write!(
@@ -182,7 +197,8 @@ impl fmt::Display for SimError {
                 value,
             } => write!(
                 f,
-                "controller returned a non-finite command {value} for joint {joint} `{joint_name}` at t = {t} s (sample {sample})"
+                "controller returned a non-finite command {value} for {} at t = {t} s (sample {sample})",
+                JointLabel(*joint, joint_name)
             ),
             SimError::Diverged {
                 t,
@@ -193,7 +209,8 @@ impl fmt::Display for SimError {
                 value,
             } => write!(
                 f,
-                "simulation diverged at t = {t} s (plant step {step}): joint {joint} `{joint_name}`: {what} ({value})"
+                "simulation diverged at t = {t} s (plant step {step}): {}: {what} ({value})",
+                JointLabel(*joint, joint_name)
             ),
         }
     }

@@ -29,7 +29,7 @@ pub use integrator::Integrator;
 pub use limits::{JointLimitMonitor, LimitExcursion, LimitStatus};
 pub use log::Log;
 pub use metrics::{Metrics, MetricsAccumulator};
-pub use plant::{Plant, RigidBodyPlant, SensorModel};
+pub use plant::{Plant, PlantIntrospection, RigidBodyPlant, SensorModel};
 pub use reference::{ReferenceSource, TrajectoryReference};
 pub use runner::{logged_rows, Observer, RunConfig, RunFailure, Runner};
 pub use stops::JointStops;

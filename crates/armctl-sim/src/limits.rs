@@ -48,6 +48,10 @@ pub struct LimitExcursion {
     /// Observations in all (so `steps_outside / steps_observed` is the
     /// fraction of the run spent outside).
     pub steps_observed: u64,
+    /// Whether the plant had joint stops on ([`JointLimitMonitor::with_stops`]):
+    /// then an excursion is the stop's penetration, else a joint running
+    /// free past its limit. Changes only the message.
+    pub stops: bool,
 }
 
 impl std::fmt::Display for LimitExcursion {
@@ -55,8 +59,8 @@ impl std::fmt::Display for LimitExcursion {
         write!(
             f,
             "joint {} `{}` left its limits [{:.4}, {:.4}] at t = {:.3} s and was outside for {} of {} steps \
-             (last at t = {:.3} s; worst {:.4} at t = {:.3} s, {:.4} beyond); the plant does not enforce joint limits",
-            self.joint + 1,
+             (last at t = {:.3} s; worst {:.4} at t = {:.3} s, {:.4} beyond); {}",
+            self.joint,
             self.name,
             self.lower,
             self.upper,
@@ -66,7 +70,12 @@ impl std::fmt::Display for LimitExcursion {
             self.last_time,
             self.worst_value,
             self.worst_time,
-            self.worst_violation
+            self.worst_violation,
+            if self.stops {
+                "the plant's joint stops (a spring-damper) let it penetrate this far"
+            } else {
+                "the plant does not enforce joint limits"
+            }
         )
     }
 }
@@ -102,6 +111,7 @@ pub struct JointLimitMonitor {
     upper: Vec<f64>,
     tracks: Vec<Track>,
     observed: u64,
+    stops: bool,
 }
 
 impl JointLimitMonitor {
@@ -114,7 +124,15 @@ impl JointLimitMonitor {
             upper: joints.iter().map(|j| j.limits.upper).collect(),
             tracks: vec![Track::NEW; joints.len()],
             observed: 0,
+            stops: false,
         }
+    }
+
+    /// Says whether the watched plant has joint stops on (the default:
+    /// off), for the excursions' message only.
+    pub fn with_stops(mut self, stops: bool) -> Self {
+        self.stops = stops;
+        self
     }
 
     /// Number of joints watched.
@@ -188,6 +206,7 @@ impl JointLimitMonitor {
                 worst_violation: t.worst_violation,
                 steps_outside: t.steps_outside,
                 steps_observed: self.observed,
+                stops: self.stops,
             })
             .collect()
     }
@@ -249,7 +268,20 @@ mod tests {
         assert!((e.worst_violation - 0.5).abs() < 1e-12);
         assert!((m.max_violation() - 0.5).abs() < 1e-12);
         assert!(matches!(m.status(0), LimitStatus::AboveUpper(d) if (d - 0.1).abs() < 1e-12));
-        assert!(e.to_string().contains("joint 1 `link1`"), "{e}");
+        // joints from 0, as in the log and every other message (docs/decisions.md)
+        assert!(e.to_string().contains("joint 0 `link1`"), "{e}");
+        assert!(
+            e.to_string().ends_with("the plant does not enforce joint limits"),
+            "{e}"
+        );
+        let stopped = JointLimitMonitor::for_model(&model).with_stops(true);
+        let mut stopped = stopped;
+        stopped.observe(0.0, &[upper + 0.01, 0.5, -1.0, 0.0, 0.3, 0.0]);
+        let text = stopped.excursions()[0].to_string();
+        assert!(
+            text.contains("joint stops") && !text.contains("does not enforce"),
+            "{text}"
+        );
         m.reset();
         assert!(m.is_clean());
     }

@@ -188,7 +188,12 @@ impl MetricsAccumulator {
             h2 += d * d;
         }
         self.hsq += h2;
-        self.hmx = self.hmx.max(h2.sqrt());
+        // f64::max would drop a NaN (a plant without a tip pose): keep it
+        self.hmx = if h2.is_nan() || self.hmx.is_nan() {
+            f64::NAN
+        } else {
+            self.hmx.max(h2.sqrt())
+        };
         self.hfin = h2.sqrt();
         let te = (t, r[l.energy()]);
         if self.first.is_none() {

@@ -11,18 +11,13 @@ use armctl_dynamics::{self as dyn_, Data, JointType, Model};
 use armctl_rng::Rng;
 use nalgebra::{DMatrix, Isometry3};
 
-/// A continuous-time plant stepped by the runner under a held input.
+/// A continuous-time plant stepped by the runner under a held input: its
+/// state, one step, and what the sensors see. A plant of one's own
+/// implements five methods (`time`, `q`, `qd`, `set_state`, `step`); the
+/// rest have defaults (joints from `q().len()`, torque input without limit,
+/// perfect sensors). What a log shows beyond the state (tip pose, energy,
+/// joint names, …) comes from [`PlantIntrospection`].
 pub trait Plant {
-    /// Number of joints (inputs, positions, velocities).
-    fn dof(&self) -> usize;
-    /// What the input means.
-    fn input_kind(&self) -> Actuation;
-    /// Symmetric input limit of `joint` (N m, N or V; infinite = none).
-    fn input_limit(&self, joint: usize) -> f64;
-    /// Name of `joint` (for logs and errors).
-    fn joint_name(&self, joint: usize) -> &str;
-    /// True if `joint` is prismatic.
-    fn is_prismatic(&self, joint: usize) -> bool;
     /// Simulated time (s).
     fn time(&self) -> f64;
     /// True joint positions.
@@ -35,27 +30,84 @@ pub trait Plant {
     /// one entry per joint) constant. A wrong length or step length is
     /// refused before anything changes.
     fn step(&mut self, input: &[f64], dt: f64) -> Result<(), PlantError>;
-    /// Measured state (sensor noise and quantisation applied) into `out`
-    /// (sized for [`Plant::dof`] joints; else refused, `out` untouched).
-    fn measure(&mut self, out: &mut Measurement) -> Result<(), PlantError>;
-    /// Tip pose of the true state.
-    fn tip_pose(&mut self) -> Isometry3<f64>;
-    /// Tip pose at any configuration (same kinematics as the plant); a `q`
-    /// of the wrong length or with a non-finite entry is refused.
-    fn tip_pose_at(&mut self, q: &[f64]) -> Result<Isometry3<f64>, PlantError>;
-    /// Total mechanical energy (rigid body, reflected rotors, gravity, and
-    /// the joint-stop springs when stops are on), J.
-    fn energy(&mut self) -> f64;
-    /// Joint torques the drives produce for `input` at the current state
-    /// into `out` (both one entry per joint; else refused, `out` untouched).
-    fn joint_torques(&self, input: &[f64], out: &mut [f64]) -> Result<(), PlantError>;
-    /// Right-hand-side evaluations so far (for overhead measurements).
-    fn evaluations(&self) -> u64 {
-        0
+    /// Number of joints (inputs, positions, velocities). Default: `q().len()`.
+    fn dof(&self) -> usize {
+        self.q().len()
+    }
+    /// What the input means. Default: joint torques.
+    fn input_kind(&self) -> Actuation {
+        Actuation::Torque
+    }
+    /// Symmetric input limit of `joint` (N m, N or V; infinite = none).
+    /// Default: none.
+    fn input_limit(&self, _joint: usize) -> f64 {
+        f64::INFINITY
+    }
+    /// Measured state into `out` (sized for [`Plant::dof`] joints; else
+    /// refused, `out` untouched). Default: perfect sensors (the true state).
+    fn measure(&mut self, out: &mut Measurement) -> Result<(), PlantError> {
+        let n = self.dof();
+        check_length("measurement.q", out.q.len(), n)?;
+        check_length("measurement.qd", out.qd.len(), n)?;
+        out.t = self.time();
+        out.q.as_mut_slice().copy_from_slice(self.q());
+        out.qd.as_mut_slice().copy_from_slice(self.qd());
+        Ok(())
     }
     /// Snaps the plant clock to `t` (the runner calls it at every sample
     /// instant so summed step lengths do not drift). Default: nothing.
     fn sync_time(&mut self, _t: f64) {}
+}
+
+/// What a plant can tell about itself beyond its state: joint names and
+/// types, tip pose, energy, the torques its drives deliver, effort
+/// counters. The runner and its log read these; every method has a
+/// default (no name, revolute, unknown pose and energy), so
+/// `impl PlantIntrospection for MyPlant {}` is enough to run a plant of
+/// one's own — its log then has NaN in the tip and energy columns.
+pub trait PlantIntrospection: Plant {
+    /// Name of `joint` (for logs and errors). Default: none (logs then
+    /// say `joint <i>`, errors the index alone).
+    fn joint_name(&self, _joint: usize) -> Option<&str> {
+        None
+    }
+    /// True if `joint` is prismatic (errors in m, else rad). Default: false.
+    fn is_prismatic(&self, _joint: usize) -> bool {
+        false
+    }
+    /// Tip pose of the true state. Default: unknown.
+    fn tip_pose(&mut self) -> Option<Isometry3<f64>> {
+        None
+    }
+    /// Tip pose at any configuration (same kinematics as the plant); a `q`
+    /// of the wrong length or with a non-finite entry is refused.
+    /// Default: unknown (`Ok(None)`).
+    fn tip_pose_at(&mut self, _q: &[f64]) -> Result<Option<Isometry3<f64>>, PlantError> {
+        Ok(None)
+    }
+    /// Total mechanical energy (J). Default: unknown.
+    fn energy(&mut self) -> Option<f64> {
+        None
+    }
+    /// Joint torques the drives produce for `input` at the current state
+    /// into `out` (both one entry per joint; else refused, `out`
+    /// untouched). Default: the input itself for a torque plant, NaN
+    /// (unknown) otherwise.
+    fn joint_torques(&self, input: &[f64], out: &mut [f64]) -> Result<(), PlantError> {
+        let n = self.dof();
+        check_length("input", input.len(), n)?;
+        check_length("out", out.len(), n)?;
+        match self.input_kind() {
+            Actuation::Torque => out.copy_from_slice(input),
+            Actuation::Voltage => out.fill(f64::NAN),
+        }
+        Ok(())
+    }
+    /// Right-hand-side evaluations so far (for overhead measurements).
+    /// Default: 0 (not counted).
+    fn evaluations(&self) -> u64 {
+        0
+    }
 }
 
 /// Sensor model: Gaussian noise per joint and optional encoder quantisation.
@@ -397,12 +449,6 @@ impl Plant for RigidBodyPlant {
     fn input_limit(&self, joint: usize) -> f64 {
         self.arm.drives[joint].limit
     }
-    fn joint_name(&self, joint: usize) -> &str {
-        &self.names[joint]
-    }
-    fn is_prismatic(&self, joint: usize) -> bool {
-        self.prismatic[joint]
-    }
     fn time(&self) -> f64 {
         self.t
     }
@@ -450,6 +496,7 @@ impl Plant for RigidBodyPlant {
         self.t += dt;
         Ok(())
     }
+    /// Sensor noise and quantisation applied ([`SensorModel`]).
     fn measure(&mut self, out: &mut Measurement) -> Result<(), PlantError> {
         let n = self.q.len();
         check_length("measurement.q", out.q.len(), n)?;
@@ -466,21 +513,37 @@ impl Plant for RigidBodyPlant {
         }
         Ok(())
     }
-    fn tip_pose(&mut self) -> Isometry3<f64> {
-        let m = &self.arm.model;
-        let _ = dyn_::forward_kinematics(m, &mut self.fk_data, &self.q);
-        dyn_::frame_pose(m, &self.fk_data, m.tip()).unwrap_or_else(|_| Isometry3::identity())
+    fn sync_time(&mut self, t: f64) {
+        self.t = t;
     }
-    fn tip_pose_at(&mut self, q: &[f64]) -> Result<Isometry3<f64>, PlantError> {
+}
+
+impl PlantIntrospection for RigidBodyPlant {
+    fn joint_name(&self, joint: usize) -> Option<&str> {
+        self.names.get(joint).map(String::as_str)
+    }
+    fn is_prismatic(&self, joint: usize) -> bool {
+        self.prismatic[joint]
+    }
+    fn tip_pose(&mut self) -> Option<Isometry3<f64>> {
+        let m = &self.arm.model;
+        dyn_::forward_kinematics(m, &mut self.fk_data, &self.q).ok()?;
+        dyn_::frame_pose(m, &self.fk_data, m.tip()).ok()
+    }
+    fn tip_pose_at(&mut self, q: &[f64]) -> Result<Option<Isometry3<f64>>, PlantError> {
         check_length("q", q.len(), self.q.len())?;
         let m = &self.arm.model;
         dyn_::forward_kinematics(m, &mut self.fk_data, q).map_err(PlantError::Dynamics)?;
-        dyn_::frame_pose(m, &self.fk_data, m.tip()).map_err(PlantError::Dynamics)
+        dyn_::frame_pose(m, &self.fk_data, m.tip())
+            .map(Some)
+            .map_err(PlantError::Dynamics)
     }
-    fn energy(&mut self) -> f64 {
+    /// Rigid body, reflected rotors, gravity, and the joint-stop springs
+    /// when stops are on.
+    fn energy(&mut self) -> Option<f64> {
         let m = &self.arm.model;
-        let ke = dyn_::kinetic_energy(m, &mut self.fk_data, &self.q, &self.qd).unwrap_or(f64::NAN);
-        let pe = dyn_::potential_energy(m, &mut self.fk_data, &self.q).unwrap_or(f64::NAN);
+        let ke = dyn_::kinetic_energy(m, &mut self.fk_data, &self.q, &self.qd).ok()?;
+        let pe = dyn_::potential_energy(m, &mut self.fk_data, &self.q).ok()?;
         let rotor: f64 = self
             .arm
             .drives
@@ -494,7 +557,7 @@ impl Plant for RigidBodyPlant {
                 .sum(),
             None => 0.0,
         };
-        ke + pe + rotor + stop
+        Some(ke + pe + rotor + stop)
     }
     fn joint_torques(&self, input: &[f64], out: &mut [f64]) -> Result<(), PlantError> {
         let n = self.q.len();
@@ -507,9 +570,6 @@ impl Plant for RigidBodyPlant {
     }
     fn evaluations(&self) -> u64 {
         self.ws.evaluations
-    }
-    fn sync_time(&mut self, t: f64) {
-        self.t = t;
     }
 }
 

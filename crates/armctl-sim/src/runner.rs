@@ -20,9 +20,10 @@
 use crate::error::{invalid, PlantError, SimError};
 use crate::limits::JointLimitMonitor;
 pub use crate::log::{Layout, Log};
-use crate::plant::Plant;
+use crate::plant::{Plant, PlantIntrospection};
 pub use crate::reference::ReferenceSource;
 use armctl_control::{Controller, Measurement, Reference};
+use nalgebra::{Isometry3, UnitQuaternion};
 use std::num::NonZeroUsize;
 
 /// Timing and safety settings of a run.
@@ -191,7 +192,7 @@ pub struct Runner<P, C, R> {
     limits: Option<JointLimitMonitor>,
 }
 
-impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
+impl<P: Plant + PlantIntrospection, C: Controller, R: ReferenceSource> Runner<P, C, R> {
     /// Checks dimensions, input kinds and timing; the plant's current state is the start.
     pub fn new(plant: P, controller: C, reference: R, config: RunConfig) -> Result<Self, SimError> {
         let n = plant.dof();
@@ -298,6 +299,13 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
         self.limits.as_ref()
     }
 
+    /// Takes the runner apart: plant (in its current state), controller and
+    /// reference source, e.g. to run the same controller and reference on
+    /// another plant.
+    pub fn into_parts(self) -> (P, C, R) {
+        (self.plant, self.controller, self.reference)
+    }
+
     /// Number of controller samples the run will take.
     pub fn samples(&self) -> usize {
         self.samples
@@ -338,7 +346,13 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
     fn log_with_capacity(&self, rows: usize) -> Log {
         let n = self.plant.dof();
         let mut log = Log::new(
-            (0..n).map(|i| self.plant.joint_name(i).to_string()).collect(),
+            (0..n)
+                .map(|i| {
+                    self.plant
+                        .joint_name(i)
+                        .map_or_else(|| format!("joint {i}"), str::to_string)
+                })
+                .collect(),
             (0..n).map(|i| self.plant.is_prismatic(i)).collect(),
             &self.param_names,
             self.controller.info().name().to_string(),
@@ -417,7 +431,7 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
                         t,
                         sample: k as u64,
                         joint: i,
-                        joint_name: self.plant.joint_name(i).to_string(),
+                        joint_name: self.plant.joint_name(i).unwrap_or_default().to_string(),
                         value: u,
                     });
                 }
@@ -488,7 +502,7 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
                 t: self.plant.time(),
                 step,
                 joint: i,
-                joint_name: self.plant.joint_name(i).to_string(),
+                joint_name: self.plant.joint_name(i).unwrap_or_default().to_string(),
                 what: what.to_string(),
                 value,
             });
@@ -515,34 +529,48 @@ impl<P: Plant, C: Controller, R: ReferenceSource> Runner<P, C, R> {
                 row[l.qdref()..l.qdref() + n].fill(0.0);
             }
         }
-        let tip = self.plant.tip_pose();
-        let p = tip.translation.vector;
-        let r = tip.rotation;
+        // A plant that cannot say its tip pose or energy logs NaN there.
         let tp = l.tip();
-        row[tp..tp + 7].copy_from_slice(&[p.x, p.y, p.z, r.w, r.i, r.j, r.k]);
+        row[tp..tp + 7].copy_from_slice(&pose_columns(self.plant.tip_pose()));
         let (pref, rref) = match (&self.refs.cartesian, &self.refs.joint) {
-            (Some(c), _) => (c.position, c.orientation),
-            (None, Some(j)) => {
-                let pose = self.plant.tip_pose_at(j.q.as_slice())?;
-                (pose.translation.vector, Some(pose.rotation))
-            }
-            (None, None) => {
-                let pose = self.plant.tip_pose_at(&self.q0)?;
-                (pose.translation.vector, Some(pose.rotation))
-            }
+            (Some(c), _) => ([c.position.x, c.position.y, c.position.z], c.orientation),
+            (None, Some(j)) => split_pose(self.plant.tip_pose_at(j.q.as_slice())?),
+            (None, None) => split_pose(self.plant.tip_pose_at(&self.q0)?),
         };
         let tr = l.tipref();
         let rot = rref.map_or([f64::NAN; 4], |r| [r.w, r.i, r.j, r.k]);
         let row = &mut self.row;
-        row[tr..tr + 3].copy_from_slice(&[pref.x, pref.y, pref.z]);
+        row[tr..tr + 3].copy_from_slice(&pref);
         row[l.tipref_rot()..l.tipref_rot() + 4].copy_from_slice(&rot);
         row[l.u()..l.u() + n].copy_from_slice(&self.command);
         row[l.ua()..l.ua() + n].copy_from_slice(&self.applied);
         self.plant.joint_torques(&self.held, &mut self.tau)?;
         let row = &mut self.row;
         row[l.tau()..l.tau() + n].copy_from_slice(&self.tau);
-        row[l.energy()] = self.plant.energy();
+        row[l.energy()] = self.plant.energy().unwrap_or(f64::NAN);
         self.controller.parameters(&mut self.row[l.params()..]);
         Ok(())
+    }
+}
+
+/// Position and quaternion (w, x, y, z) of a pose; NaN when unknown.
+fn pose_columns(pose: Option<Isometry3<f64>>) -> [f64; 7] {
+    match pose {
+        Some(pose) => {
+            let (p, r) = (pose.translation.vector, pose.rotation);
+            [p.x, p.y, p.z, r.w, r.i, r.j, r.k]
+        }
+        None => [f64::NAN; 7],
+    }
+}
+
+/// A pose as position and orientation; NaN position and no orientation when unknown.
+fn split_pose(pose: Option<Isometry3<f64>>) -> ([f64; 3], Option<UnitQuaternion<f64>>) {
+    match pose {
+        Some(pose) => {
+            let p = pose.translation.vector;
+            ([p.x, p.y, p.z], Some(pose.rotation))
+        }
+        None => ([f64::NAN; 3], None),
     }
 }

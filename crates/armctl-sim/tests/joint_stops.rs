@@ -5,7 +5,7 @@
 //! total energy (arm + stop springs) never rises; bad settings are refused.
 
 use armctl_dynamics::Model;
-use armctl_sim::{JointStops, Plant, RigidBodyPlant, SimError};
+use armctl_sim::{JointStops, Plant, PlantIntrospection, RigidBodyPlant, SimError};
 
 const M: f64 = 1.0; // link mass (kg)
 const L: f64 = 0.5; // centre of mass from the axis (m)
@@ -108,12 +108,12 @@ fn with_damping_the_total_energy_never_rises_and_without_it_is_kept() {
             .with_joint_stops(JointStops::new(5.0e3, c).unwrap())
             .unwrap();
         p.set_state(0.0, &[-0.3], &[0.0]).unwrap();
-        let e0 = p.energy();
+        let e0 = p.energy().unwrap();
         let mut prev = e0;
         let mut touched = false;
         for _ in 0..4000 {
             p.step(&[0.0], 0.0005).unwrap();
-            let e = p.energy();
+            let e = p.energy().unwrap();
             touched |= p.q()[0] > UPPER;
             if c > 0.0 {
                 assert!(

@@ -7,7 +7,7 @@ use armctl_control::Actuation;
 use armctl_control::MotorParameters as DcMotor;
 use armctl_dynamics::{robots, Inertia, JointLimits, JointType, ModelBuilder};
 use armctl_sim::drive::JointDrive;
-use armctl_sim::{Integrator, Plant, RigidBodyPlant, SensorModel};
+use armctl_sim::{Integrator, Plant, PlantIntrospection, RigidBodyPlant, SensorModel};
 use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
 
 const Q0: [f64; 6] = [0.3, -0.6, 0.9, 0.4, -0.8, 0.5];
@@ -41,13 +41,13 @@ fn fall(integrator: Integrator, dt: f64, t_end: f64) -> Vec<f64> {
 fn free_frictionless_puma_conserves_energy_rk4() {
     // 10 s, RK4 at 2.5 ms, zero input: the arm swings under gravity.
     let mut p = free_puma(Integrator::Rk4);
-    let e0 = p.energy();
+    let e0 = p.energy().unwrap();
     let (mut drift, mut ke_max) = (0.0f64, 0.0f64);
     let model = robots::puma560();
     let mut data = model.data();
     for _ in 0..4000 {
         p.step(&[0.0; 6], 0.0025).unwrap();
-        drift = drift.max((p.energy() - e0).abs());
+        drift = drift.max((p.energy().unwrap() - e0).abs());
         ke_max = ke_max.max(armctl_dynamics::kinetic_energy(&model, &mut data, p.q(), p.qd()).unwrap());
     }
     let relative = drift / ke_max;

@@ -10,7 +10,7 @@ use std::error::Error;
 use armctl_control::Measurement;
 use armctl_dynamics::{robots, DynamicsError};
 use armctl_sim::integrator::StepFailure;
-use armctl_sim::{Plant, PlantError, RigidBodyPlant};
+use armctl_sim::{Plant, PlantError, PlantIntrospection, RigidBodyPlant};
 
 fn arm() -> RigidBodyPlant {
     let mut p = RigidBodyPlant::torque_driven(robots::li_han_3dof()).unwrap();

@@ -9,7 +9,7 @@ use armctl_control::{
 use armctl_dynamics::robots;
 use armctl_sim::reference::TrajectoryReference;
 use armctl_sim::runner::Observer;
-use armctl_sim::{Plant, RigidBodyPlant, RunConfig, Runner};
+use armctl_sim::{Plant, PlantIntrospection, RigidBodyPlant, RunConfig, Runner};
 use armctl_trajectory::JointSetpoint;
 use proptest::prelude::*;
 

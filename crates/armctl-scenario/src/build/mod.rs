@@ -161,16 +161,17 @@ impl Builder {
             .map_err(at("initial"))?;
         let config = run_config(sc, sc.plant.dt_s, refs.duration)?;
         check_metrics(&sc.metrics)?;
+        let stops = plant.plant.joint_stops().is_some();
         let warnings = warnings::run_warnings(
             &nominal,
             &refs.reference,
             refs.conversion.as_ref(),
-            config.duration,
-            c.period_s,
+            (config.duration, c.period_s),
+            stops,
         );
         // the simulated state is checked against the joint limits on every
-        // plant step (the plant has no stops; excursions are reported)
-        let limits = armctl_sim::JointLimitMonitor::for_model(&truth);
+        // plant step (with or without stops; excursions are reported)
+        let limits = armctl_sim::JointLimitMonitor::for_model(&truth).with_stops(stops);
         let mut runner = Runner::new(plant.plant, controller, refs.reference, config)
             .and_then(|r| r.with_joint_limits(limits))
             .map_err(runner_error)?;

@@ -91,13 +91,15 @@ pub(crate) fn reach(model: &Model) -> Option<(usize, Vector3<f64>, f64)> {
 /// `reference` on `model` (the nominal model: its limits and reach), given
 /// the report of the hand path's IK conversion, if any (its misses within
 /// the run are warned about; its limit excursions, over the whole path, are
-/// not used: the joint reference is checked over the run instead).
+/// not used: the joint reference is checked over the run instead), and
+/// whether the plant has joint stops on (the limit warning says what
+/// happens there).
 pub(crate) fn run_warnings(
     model: &Model,
     reference: &TrajectoryReference,
     conversion: Option<&ConversionReport>,
-    duration: f64,
-    period: f64,
+    (duration, period): (f64, f64),
+    stops: bool,
 ) -> Vec<String> {
     let mut out = Vec::new();
     if !(duration.is_finite() && period.is_finite() && period > 0.0) {
@@ -120,9 +122,14 @@ pub(crate) fn run_warnings(
         for (i, e) in excursions.iter().enumerate() {
             if let Some(e) = e {
                 let j = &model.joints()[i];
+                let consequence = if stops {
+                    "the plant's joint stops hold the joint near its limit, so it cannot follow there"
+                } else {
+                    "the plant does not enforce joint limits"
+                };
                 out.push(format!(
                     "joint {i} `{}`: the joint reference leaves its limits [{:.4}, {:.4}] from t = {:.3} s \
-                     ({} samples, worst {:.4} at t = {:.3} s); the plant does not enforce joint limits",
+                     ({} samples, worst {:.4} at t = {:.3} s); {consequence}",
                     j.name, j.limits.lower, j.limits.upper, e.first, e.samples, e.worst, e.worst_t
                 ));
             }
