@@ -2,10 +2,14 @@
 //! it gives, bit for bit, the log it gave before stops existed (the digest
 //! was recorded from this scenario on the commit before the stop model
 //! landed, main 8dda66f; a change means the default plant changed). The
-//! digest also covers the warnings' text: it was re-recorded once, when
-//! the simulated-state warning switched to joints from 0 (arch4; the log
-//! part was checked unchanged against the old digest by hashing the new
-//! warnings with the old numbering). On, it
+//! digest also covers the warnings' text. Re-recorded twice in session 4
+//! (arch4), each time for a stated cause and nothing else: (1) the
+//! simulated-state warning switched to joints from 0 — the log part was
+//! checked unchanged by hashing the new warnings renumbered to the old
+//! text, which gave the old digest 0x4689d34ec131e3d9; (2) the plant moved
+//! from CRBA + Cholesky to ABA with the rotors as armature, a round-off
+//! change for this geared PUMA (the reproduce summary moved by at most
+//! 3.6e-11 relative, docs/decisions.md); that digest was 0xbf2df8662b165c3c. On, it
 //! holds a joint commanded past its limit near the limit; an unknown key
 //! inside it is refused with file:line:col, a bad value with the key.
 
@@ -100,7 +104,7 @@ fn without_joint_stops_the_log_is_bit_identical_to_before() {
     assert_eq!(h, GOLDEN, "digest {h:#018x}");
 }
 
-const GOLDEN: u64 = 0xbf2d_f866_2b16_5c3c;
+const GOLDEN: u64 = 0x42e7_9003_9006_542e;
 
 fn with_stops(stops: &str) -> String {
     BEYOND.replacen(

@@ -25,6 +25,9 @@ pub enum SimError {
         /// What the motor model reported.
         source: armctl_control::ControlError,
     },
+    /// The model could not take the drives' reflected rotor inertia as its
+    /// armature; the model's error is the [`source`](std::error::Error::source).
+    Model(Box<armctl_dynamics::ModelError>),
     /// The controller's command kind does not match the plant's input kind.
     ActuationMismatch {
         /// What the controller outputs.
@@ -174,6 +177,7 @@ impl fmt::Display for SimError {
             } => {
                 write!(f, "invalid motor of joint {joint} `{joint_name}`")
             }
+            SimError::Model(_) => f.write_str("the plant's model rejected the drives' rotor inertia"),
             SimError::ActuationMismatch { controller, plant } => write!(
                 f,
                 "controller outputs {controller:?} but the plant takes {plant:?} (add an adapter: \
@@ -220,6 +224,7 @@ impl std::error::Error for SimError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             SimError::Dynamics { source, .. } | SimError::Plant { source, .. } => Some(source),
+            SimError::Model(source) => Some(source.as_ref()),
             SimError::Control { source, .. } | SimError::Motor { source, .. } => Some(source),
             _ => None,
         }

@@ -24,8 +24,6 @@ pub enum StepFailure {
     /// The right-hand side failed: the dynamics error is the
     /// [`source`](std::error::Error::source).
     Dynamics(armctl_dynamics::DynamicsError),
-    /// `M(q) + diag(armature)` is not positive definite at a stage.
-    MassMatrixNotPositiveDefinite,
     /// An adaptive step produced a non-finite state estimate.
     NonFiniteState,
     /// The adaptive step size fell below its minimum.
@@ -39,9 +37,6 @@ impl fmt::Display for StepFailure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             StepFailure::Dynamics(_) => f.write_str("dynamics failed"),
-            StepFailure::MassMatrixNotPositiveDefinite => {
-                f.write_str("mass matrix (with armature) not positive definite")
-            }
             StepFailure::NonFiniteState => f.write_str("non-finite state during adaptive step"),
             StepFailure::StepSizeUnderflow { h } => {
                 write!(f, "adaptive step size underflow (h = {h:e} s)")

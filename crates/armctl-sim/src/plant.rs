@@ -9,7 +9,7 @@ use crate::stops::JointStops;
 use armctl_control::{Actuation, Measurement};
 use armctl_dynamics::{self as dyn_, Data, JointType, Model};
 use armctl_rng::Rng;
-use nalgebra::{DMatrix, Isometry3};
+use nalgebra::Isometry3;
 
 /// A continuous-time plant stepped by the runner under a held input: its
 /// state, one step, and what the sensors see. A plant of one's own
@@ -153,7 +153,9 @@ impl SensorModel {
     }
 }
 
-/// The rigid-body equations with drives, as a second-order system under a held input.
+/// The rigid-body equations with drives, as a second-order system under a
+/// held input. The drives' reflected rotor inertia is in `model`'s armature,
+/// so one ABA pass gives q̈ = (M + diag(armature))⁻¹ (τ − C q̇ − g).
 #[derive(Debug, Clone)]
 struct DrivenArm {
     model: Model,
@@ -161,9 +163,6 @@ struct DrivenArm {
     drives: Vec<JointDrive>,
     input: Vec<f64>,
     tau: Vec<f64>,
-    zeros: Vec<f64>,
-    use_aba: bool,
-    chol: DMatrix<f64>,
     coulomb_eps: f64,
     /// Joint stops (None = off, the default) and the limits they act at.
     stops: Option<JointStops>,
@@ -186,64 +185,10 @@ impl SecondOrderSystem for DrivenArm {
                 self.tau[i] += s.torque(q[i], v[i], self.lower[i], self.upper[i]);
             }
         }
-        if self.use_aba {
-            let qdd =
-                dyn_::aba(&self.model, &mut self.data, q, v, &self.tau).map_err(StepFailure::Dynamics)?;
-            a.copy_from_slice(qdd.as_slice());
-            return Ok(());
-        }
-        // (M + diag(armature)) q̈ = τ − (C q̇ + g): bias from RNEA at q̈ = 0.
-        let bias =
-            dyn_::rnea(&self.model, &mut self.data, q, v, &self.zeros).map_err(StepFailure::Dynamics)?;
-        for i in 0..n {
-            a[i] = self.tau[i] - bias[i];
-        }
-        let m = dyn_::crba(&self.model, &mut self.data, q).map_err(StepFailure::Dynamics)?;
-        self.chol.copy_from(m);
-        for i in 0..n {
-            self.chol[(i, i)] += self.drives[i].armature;
-        }
-        cholesky_solve_in_place(&mut self.chol, a).map_err(|_| StepFailure::MassMatrixNotPositiveDefinite)
+        let qdd = dyn_::aba(&self.model, &mut self.data, q, v, &self.tau).map_err(StepFailure::Dynamics)?;
+        a.copy_from_slice(qdd.as_slice());
+        Ok(())
     }
-}
-
-/// Solves `A x = b` for symmetric positive-definite `A` in place (A is
-/// overwritten by its Cholesky factor, b by x). Allocation-free.
-pub(crate) fn cholesky_solve_in_place(a: &mut DMatrix<f64>, b: &mut [f64]) -> Result<(), ()> {
-    let n = b.len();
-    for j in 0..n {
-        let mut d = a[(j, j)];
-        for k in 0..j {
-            d -= a[(j, k)] * a[(j, k)];
-        }
-        if d.is_nan() || d <= 0.0 {
-            return Err(());
-        }
-        let d = d.sqrt();
-        a[(j, j)] = d;
-        for i in j + 1..n {
-            let mut s = a[(i, j)];
-            for k in 0..j {
-                s -= a[(i, k)] * a[(j, k)];
-            }
-            a[(i, j)] = s / d;
-        }
-    }
-    for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= a[(i, k)] * b[k];
-        }
-        b[i] = s / a[(i, i)];
-    }
-    for i in (0..n).rev() {
-        let mut s = b[i];
-        for k in i + 1..n {
-            s -= a[(k, i)] * b[k];
-        }
-        b[i] = s / a[(i, i)];
-    }
-    Ok(())
 }
 
 /// Any `armctl-dynamics` model behind per-joint drives.
@@ -265,7 +210,9 @@ pub struct RigidBodyPlant {
 
 impl RigidBodyPlant {
     /// A plant over `model` (the TRUE arm: payload and perturbations already
-    /// applied) with one drive per joint, all of input kind `kind`.
+    /// applied) with one drive per joint, all of input kind `kind`. Each
+    /// drive's reflected rotor inertia is added to the model's armature
+    /// (what [`RigidBodyPlant::model`] returns).
     pub fn new(
         model: Model,
         drives: Vec<JointDrive>,
@@ -342,15 +289,20 @@ impl RigidBodyPlant {
             .iter()
             .map(|j| matches!(j.joint_type, JointType::Prismatic { .. }))
             .collect();
-        let use_aba = drives.iter().all(|d| d.armature == 0.0);
+        let armature: Vec<f64> = model
+            .armature()
+            .iter()
+            .zip(&drives)
+            .map(|(a, d)| a + d.armature)
+            .collect();
+        let model = model
+            .with_armature(&armature)
+            .map_err(|e| SimError::Model(Box::new(e)))?;
         let arm = DrivenArm {
             data: model.data(),
             drives,
             input: vec![0.0; n],
             tau: vec![0.0; n],
-            zeros: vec![0.0; n],
-            use_aba,
-            chol: DMatrix::zeros(n, n),
             coulomb_eps: DEFAULT_COULOMB_SMOOTHING,
             stops: None,
             lower: model.joints().iter().map(|j| j.limits.lower).collect(),
@@ -411,7 +363,8 @@ impl RigidBodyPlant {
     pub fn joint_stops(&self) -> Option<JointStops> {
         self.arm.stops
     }
-    /// The true model.
+    /// The true model, the drives' reflected rotor inertia included in its
+    /// [`Model::armature`].
     pub fn model(&self) -> &Model {
         &self.arm.model
     }
@@ -538,26 +491,20 @@ impl PlantIntrospection for RigidBodyPlant {
             .map(Some)
             .map_err(PlantError::Dynamics)
     }
-    /// Rigid body, reflected rotors, gravity, and the joint-stop springs
-    /// when stops are on.
+    /// Rigid body and reflected rotors (the model's armature: counted once,
+    /// in the kinetic energy), gravity, and the joint-stop springs when
+    /// stops are on.
     fn energy(&mut self) -> Option<f64> {
         let m = &self.arm.model;
         let ke = dyn_::kinetic_energy(m, &mut self.fk_data, &self.q, &self.qd).ok()?;
         let pe = dyn_::potential_energy(m, &mut self.fk_data, &self.q).ok()?;
-        let rotor: f64 = self
-            .arm
-            .drives
-            .iter()
-            .zip(&self.qd)
-            .map(|(d, v)| 0.5 * d.armature * v * v)
-            .sum();
         let stop: f64 = match &self.arm.stops {
             Some(s) => (0..self.q.len())
                 .map(|i| s.energy(self.q[i], self.arm.lower[i], self.arm.upper[i]))
                 .sum(),
             None => 0.0,
         };
-        Some(ke + pe + rotor + stop)
+        Some(ke + pe + stop)
     }
     fn joint_torques(&self, input: &[f64], out: &mut [f64]) -> Result<(), PlantError> {
         let n = self.q.len();
@@ -578,27 +525,5 @@ fn check_length(what: &'static str, got: usize, expected: usize) -> Result<(), P
         Ok(())
     } else {
         Err(PlantError::Length { what, expected, got })
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn cholesky_solves_spd_system() {
-        let a = DMatrix::from_row_slice(3, 3, &[4.0, 1.0, 0.5, 1.0, 3.0, 0.2, 0.5, 0.2, 2.0]);
-        let x = [1.0, -2.0, 0.5];
-        let mut b = [0.0; 3];
-        for i in 0..3 {
-            b[i] = (0..3).map(|j| a[(i, j)] * x[j]).sum();
-        }
-        let mut f = a.clone();
-        cholesky_solve_in_place(&mut f, &mut b).unwrap();
-        for i in 0..3 {
-            assert!((b[i] - x[i]).abs() < 1e-14);
-        }
-        let mut bad = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
-        assert!(cholesky_solve_in_place(&mut bad, &mut [1.0, 1.0]).is_err());
     }
 }

@@ -161,3 +161,58 @@ fn dc_motor_joint_matches_first_order_closed_form() {
     eprintln!("DC motor: τ = {tau:.4} s, ω_ss = {w_ss:.3} rad/s, worst relative error {worst:.2e}");
     assert!(worst < 1e-9, "worst relative error {worst:e}");
 }
+
+/// The free frictionless PUMA 560 behind geared rotors (torque sources
+/// carrying the RTB drives' reflected inertia G²J_m, no friction): the
+/// plant folds the rotors into the model's armature and integrates by ABA,
+/// and its energy counts the rotor kinetic energy once — it equals the bare
+/// arm's ½q̇ᵀMq̇ + ½Σ G²J_m q̇² + potential (closed form), and it is
+/// conserved over a 10 s swing (counting the rotors twice, or not at all,
+/// would not be: they spin up as the arm falls).
+#[test]
+fn geared_rotors_are_armature_and_their_energy_counts_once() {
+    let model = robots::puma560();
+    let motors = armctl_control::MotorPreset::Puma560.motors();
+    let drives: Vec<JointDrive> = motors
+        .iter()
+        .map(|m| JointDrive::torque_with_rotor(f64::INFINITY, m, false))
+        .collect();
+    let rotor: Vec<f64> = drives.iter().map(|d| d.armature).collect();
+    assert!(rotor.iter().all(|&r| r > 0.0));
+    let mut p = RigidBodyPlant::new(
+        model.clone(),
+        drives,
+        Actuation::Torque,
+        Integrator::Rk4,
+        SensorModel::perfect(6),
+    )
+    .unwrap();
+    assert_eq!(p.model().armature(), rotor.as_slice());
+    p.set_state(0.0, &Q0, &[0.0; 6]).unwrap();
+    let e0 = p.energy().unwrap();
+    let mut data = model.data();
+    let (mut drift, mut rotor_ke_max) = (0.0f64, 0.0f64);
+    for k in 0..4000 {
+        p.step(&[0.0; 6], 0.0025).unwrap();
+        let e = p.energy().unwrap();
+        drift = drift.max((e - e0).abs());
+        let (q, qd) = (p.q().to_vec(), p.qd().to_vec());
+        let rotor_ke: f64 = rotor.iter().zip(&qd).map(|(r, v)| 0.5 * r * v * v).sum();
+        rotor_ke_max = rotor_ke_max.max(rotor_ke);
+        if k % 500 == 0 {
+            let closed = armctl_dynamics::kinetic_energy(&model, &mut data, &q, &qd).unwrap()
+                + rotor_ke
+                + armctl_dynamics::potential_energy(&model, &mut data, &q).unwrap();
+            assert!(
+                (e - closed).abs() <= 1e-12 * (1.0 + closed.abs()),
+                "t = {}: {e} vs {closed}",
+                p.time()
+            );
+        }
+    }
+    eprintln!(
+        "PUMA 560 with rotors, 10 s RK4: max |E − E0| = {drift:.3e} J, peak rotor KE {rotor_ke_max:.3} J"
+    );
+    assert!(rotor_ke_max > 0.1, "the rotors must spin (peak {rotor_ke_max} J)");
+    assert!(drift < 1e-3 * rotor_ke_max, "drift {drift:e} J");
+}
