@@ -154,19 +154,37 @@ pub fn row_index(line: &str) -> Option<usize> {
     line.split(',').next()?.parse().ok()
 }
 
+/// Why a `--shard` value is not `I/N` with 1 ≤ I ≤ N.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ShardError {
+    /// No `/` in the value.
+    #[error("expected I/N, e.g. 2/8")]
+    NoSlash,
+    /// `I` or `N` is not a whole number.
+    #[error("`{0}` is not a whole number")]
+    NotANumber(String),
+    /// `I` is 0 or above `N`, or `N` is 0.
+    #[error("shard {i}/{n}: need 1 ≤ I ≤ N")]
+    OutOfRange {
+        /// The shard asked for.
+        i: usize,
+        /// The number of shards.
+        n: usize,
+    },
+}
+
 /// `I/N` of `--shard`: shard `I` (1-based) of `N`.
-pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
-    let (i, n) = s.split_once('/').ok_or("expected I/N, e.g. 2/8")?;
-    let i: usize = i
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{i}` is not a whole number"))?;
-    let n: usize = n
-        .trim()
-        .parse()
-        .map_err(|_| format!("`{n}` is not a whole number"))?;
+pub fn parse_shard(s: &str) -> Result<(usize, usize), ShardError> {
+    let (i, n) = s.split_once('/').ok_or(ShardError::NoSlash)?;
+    let number = |x: &str| {
+        x.trim()
+            .parse::<usize>()
+            .map_err(|_| ShardError::NotANumber(x.to_string()))
+    };
+    let (i, n) = (number(i)?, number(n)?);
     if n == 0 || i == 0 || i > n {
-        return Err(format!("shard {i}/{n}: need 1 ≤ I ≤ N"));
+        return Err(ShardError::OutOfRange { i, n });
     }
     Ok((i, n))
 }
@@ -275,7 +293,10 @@ mod tests {
             }
         }
         assert_eq!(parse_shard("2/8"), Ok((2, 8)));
-        assert!(parse_shard("0/8").is_err() && parse_shard("9/8").is_err() && parse_shard("1").is_err());
+        assert_eq!(parse_shard("0/8"), Err(ShardError::OutOfRange { i: 0, n: 8 }));
+        assert_eq!(parse_shard("9/8"), Err(ShardError::OutOfRange { i: 9, n: 8 }));
+        assert_eq!(parse_shard("1"), Err(ShardError::NoSlash));
+        assert_eq!(parse_shard("a/8"), Err(ShardError::NotANumber("a".into())));
     }
 
     #[test]
