@@ -139,7 +139,7 @@ fn every_controller_runs_on_every_plant() {
                 }
             };
             let planned = built.runner.samples();
-            let out = run_built(&mut built, &mut armctl_sim::runner::NoObserver);
+            let out = run_built(&mut built, &mut armctl_sim::NoObserver);
             let s = &out.summary;
             report.push(format!(
                 "{label:70} status {:9} max hand err {:.4} m, final {:.4} m",

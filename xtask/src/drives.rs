@@ -1,5 +1,5 @@
 //! `cargo xtask drives`: the derivation of the Stanford arm's DC-motor
-//! preset (`armctl_control::motor::STANFORD_TABLE`) for the Koivo–Guo line,
+//! preset (`armctl_control::STANFORD_TABLE`) for the Koivo–Guo line,
 //! and the check that the shipped table is what it gives.
 //!
 //! The line (0.6 s, triangular speed, 84° hand turn) is converted to joint

@@ -4,7 +4,7 @@
 
 use crate::model::{Ctx, Outcome, RunFailure};
 use armctl_scenario as scenario;
-use armctl_sim::log::Log;
+use armctl_sim::Log;
 use std::path::PathBuf;
 
 pub use armctl_scenario::Override;

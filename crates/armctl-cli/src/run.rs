@@ -13,7 +13,7 @@ use crate::CliError;
 use armctl_scenario::{
     self as scenario, error_chain, parse_override, ProgressBar, RunProgress, StreamOptions,
 };
-use armctl_sim::log::Log;
+use armctl_sim::Log;
 use std::num::NonZeroUsize;
 use std::path::{Path, PathBuf};
 

@@ -19,7 +19,7 @@ use std::sync::Mutex;
 use armctl_scenario::sweep::table::{self, Columns};
 use armctl_scenario::sweep::{self, Job};
 use armctl_scenario::{self as scenario, error_chain, Builder, ProgressBar, StreamOptions, Summary};
-use armctl_sim::runner::NoObserver;
+use armctl_sim::NoObserver;
 use rayon::prelude::*;
 use std::num::NonZeroUsize;
 

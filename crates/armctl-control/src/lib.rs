@@ -49,14 +49,14 @@
 // Numeric kernels index several arrays in lock-step; iterator chains would obscure them.
 #![allow(clippy::needless_range_loop)]
 
-pub mod baselines;
-pub mod cartesian;
-pub mod interface;
-pub mod li_han;
-pub mod motor;
-pub mod reset;
-pub mod slotine_li;
-pub mod stc;
+mod baselines;
+mod cartesian;
+mod interface;
+mod li_han;
+mod motor;
+mod reset;
+mod slotine_li;
+mod stc;
 pub mod tuning;
 mod util;
 
@@ -68,7 +68,10 @@ pub use interface::{
     Actuation, ControlError, Controller, ControllerInfo, Measurement, Reference, ReferenceKind,
 };
 pub use li_han::{lyapunov, GravityCompensation, LiHanConfig, LiHanController, LiHanGain, Lyapunov};
-pub use motor::{InverseMotorTerms, MotorParameters, MotorPreset, TorqueToVoltage, VoltageToTorque};
+pub use motor::{
+    InverseMotorTerms, MotorParameters, MotorPreset, TorqueToVoltage, VoltageToTorque, PUMA560_RESISTANCE,
+    PUMA560_TORQUE_CONSTANT, STANFORD_TABLE,
+};
 pub use reset::ResetSchedule;
 pub use slotine_li::{relative_gamma, SlotineLi, SlotineLiConfig};
 pub use stc::{

@@ -9,7 +9,7 @@
 //! from 1 ([`Numbering::Paper`]) and says so in its caption.
 
 use armctl_plot::{Figure, Panel, Series};
-use armctl_sim::log::{Layout, Log};
+use armctl_sim::{Layout, Log};
 
 /// How a figure labels joint `j` (0-based index in the model's joint order).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

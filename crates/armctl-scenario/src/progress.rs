@@ -4,7 +4,7 @@
 //! [`ProgressBar::finish`]). Redrawn only when the bar moves or an item
 //! starts or ends, so it costs nothing per sample.
 
-use armctl_sim::runner::Observer;
+use armctl_sim::Observer;
 use std::io::Write;
 use std::sync::Mutex;
 use std::time::Instant;

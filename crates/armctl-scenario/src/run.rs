@@ -10,9 +10,9 @@ use crate::error::{error_chain, ScenarioError};
 use crate::Loaded;
 use armctl_control::Controller;
 use armctl_dynamics::{Data, Model};
-use armctl_sim::log::{Layout, Log};
-use armctl_sim::metrics::MetricsAccumulator;
-use armctl_sim::runner::Observer;
+use armctl_sim::MetricsAccumulator;
+use armctl_sim::Observer;
+use armctl_sim::{Layout, Log};
 use armctl_sim::{Metrics, Plant, PlantIntrospection, SimError};
 use serde::Serialize;
 use std::fmt;
@@ -145,7 +145,7 @@ pub fn run_observed<O: Observer>(loaded: &Loaded, observer: &mut O) -> Result<Ou
 impl Builder {
     /// Builds and runs `loaded` ([`run`], with this builder's controllers).
     pub fn run(&self, loaded: &Loaded) -> Result<Outcome, ScenarioError> {
-        self.run_observed(loaded, &mut armctl_sim::runner::NoObserver)
+        self.run_observed(loaded, &mut armctl_sim::NoObserver)
     }
     /// [`Builder::run`] with an observer.
     pub fn run_observed<O: Observer>(

@@ -8,8 +8,8 @@
 
 use crate::build::Built;
 use crate::run::{run_built, Outcome};
-use armctl_sim::log::Log;
-use armctl_sim::runner::{logged_rows, Observer};
+use armctl_sim::Log;
+use armctl_sim::{logged_rows, Observer};
 use std::io::Write;
 use std::num::NonZeroUsize;
 

@@ -5,7 +5,7 @@
 //! must not.
 
 use armctl_scenario::{build, load_str};
-use armctl_sim::runner::NoObserver;
+use armctl_sim::NoObserver;
 use armctl_test_support::{count_allocations, CountingAllocator};
 use std::path::Path;
 

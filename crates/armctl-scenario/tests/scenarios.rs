@@ -243,7 +243,7 @@ fn period_not_a_multiple_of_dt_is_rejected_or_stepped_short() {
     let plan = built.runner.step_plan();
     assert_eq!(plan.full, 6);
     assert!((plan.remainder - 0.001).abs() < 1e-12);
-    let out = scenario::run_built(&mut built, &mut armctl_sim::runner::NoObserver);
+    let out = scenario::run_built(&mut built, &mut armctl_sim::NoObserver);
     assert!(out.is_ok());
     let t_last = out.log.row(out.log.len() - 1)[0];
     use armctl_sim::Plant;
@@ -337,7 +337,7 @@ fn simulated_state_outside_the_joint_limits_is_a_warning_and_a_metric() {
         .rows()
         .map(|r| r[out.log.layout.q()])
         .fold(f64::NEG_INFINITY, f64::max);
-    assert!(q1_max > upper + 0.1, "joint 1 reached {q1_max}");
+    assert!(q1_max > upper + 0.1, "joint 0 reached {q1_max}");
     // the worst excursion is the logged one (or a plant step between samples beyond it)
     let v = s.joint_limit_violation_per_joint[0];
     assert!(
@@ -353,7 +353,7 @@ fn simulated_state_outside_the_joint_limits_is_a_warning_and_a_metric() {
         .filter(|w| w.contains("simulated state"))
         .collect();
     assert_eq!(w.len(), 1, "{w:?}");
-    assert!(w[0].contains("joint 1"), "{}", w[0]);
+    assert!(w[0].contains("joint 0 `link1`"), "{}", w[0]);
 }
 
 /// A Cartesian controller on a hand path with no `[initial]` starts where

@@ -7,7 +7,7 @@
 #![allow(unsafe_code)]
 
 use armctl_scenario::{build, load_str, run_built, run_streamed, StreamOptions};
-use armctl_sim::runner::NoObserver;
+use armctl_sim::NoObserver;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::num::NonZeroUsize;

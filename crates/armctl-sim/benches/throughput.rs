@@ -9,7 +9,7 @@
 
 use armctl_control::{ComputedTorque, Controller};
 use armctl_dynamics::{aba, robots, Model};
-use armctl_sim::runner::NoObserver;
+use armctl_sim::NoObserver;
 use armctl_sim::{Plant, RigidBodyPlant, RunConfig, Runner, TrajectoryReference};
 use armctl_trajectory::QuinticJoint;
 use criterion::{criterion_group, criterion_main, Criterion};

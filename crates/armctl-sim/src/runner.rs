@@ -19,9 +19,9 @@
 
 use crate::error::{invalid, PlantError, SimError};
 use crate::limits::JointLimitMonitor;
-pub use crate::log::{Layout, Log};
+use crate::log::{Layout, Log};
 use crate::plant::{Plant, PlantIntrospection};
-pub use crate::reference::ReferenceSource;
+use crate::reference::ReferenceSource;
 use armctl_control::{Controller, Measurement, Reference};
 use nalgebra::{Isometry3, UnitQuaternion};
 use std::num::NonZeroUsize;

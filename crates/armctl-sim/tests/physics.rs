@@ -6,7 +6,7 @@
 use armctl_control::Actuation;
 use armctl_control::MotorParameters as DcMotor;
 use armctl_dynamics::{robots, Inertia, JointLimits, JointType, ModelBuilder};
-use armctl_sim::drive::JointDrive;
+use armctl_sim::JointDrive;
 use armctl_sim::{Integrator, Plant, PlantIntrospection, RigidBodyPlant, SensorModel};
 use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
 

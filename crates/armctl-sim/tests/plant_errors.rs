@@ -9,7 +9,7 @@ use std::error::Error;
 
 use armctl_control::Measurement;
 use armctl_dynamics::{robots, DynamicsError};
-use armctl_sim::integrator::StepFailure;
+use armctl_sim::StepFailure;
 use armctl_sim::{Plant, PlantError, PlantIntrospection, RigidBodyPlant};
 
 fn arm() -> RigidBodyPlant {

@@ -7,8 +7,8 @@ use armctl_control::{
     Actuation, ControlError, Controller, ControllerInfo, Measurement, Reference, ReferenceKind,
 };
 use armctl_dynamics::{crba, gravity, robots};
-use armctl_sim::drive::JointDrive;
-use armctl_sim::reference::TrajectoryReference;
+use armctl_sim::JointDrive;
+use armctl_sim::TrajectoryReference;
 use armctl_sim::{Integrator, Plant, RigidBodyPlant, RunConfig, Runner, SensorModel};
 use armctl_trajectory::JointSetpoint;
 

@@ -7,8 +7,8 @@ use armctl_control::{
     Actuation, ControlError, Controller, ControllerInfo, Measurement, Reference, ReferenceKind,
 };
 use armctl_dynamics::robots;
-use armctl_sim::reference::TrajectoryReference;
-use armctl_sim::runner::Observer;
+use armctl_sim::Observer;
+use armctl_sim::TrajectoryReference;
 use armctl_sim::{Plant, PlantIntrospection, RigidBodyPlant, RunConfig, Runner};
 use armctl_trajectory::JointSetpoint;
 use proptest::prelude::*;

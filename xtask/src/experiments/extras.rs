@@ -117,7 +117,7 @@ fn error_series(name: &str, run: &Run) -> (String, Vec<f64>, Vec<f64>) {
 
 /// RMS torque error ‖Y(q_d, q̇_d, q̈_d)(θ̂ − π)‖ over one reference period
 /// for θ̂(0) (first logged row) and θ̂ at the end (last row).
-fn estimate_errors(ctx: &Ctx, log: &armctl_sim::log::Log, periods: f64) -> Result<(f64, f64), RunFailure> {
+fn estimate_errors(ctx: &Ctx, log: &armctl_sim::Log, periods: f64) -> Result<(f64, f64), RunFailure> {
     let model = robots::puma560();
     let truth = model.dynamic_parameters();
     let p = truth.len();

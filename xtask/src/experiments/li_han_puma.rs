@@ -14,7 +14,7 @@ use crate::gains::{BETA18_AT_ZERO, PUMA_SETTLING_S};
 use crate::model::{Ctx, Outcome, RunFailure};
 use crate::scenarios::{self, float, floats, Override, Run};
 use armctl_scenario::figures as plots;
-use armctl_sim::log::Layout;
+use armctl_sim::Layout;
 
 /// The claim: absolute error below 1 mm (m).
 pub const CLAIM_M: f64 = 1e-3;
