@@ -35,6 +35,7 @@ mod energy;
 mod error;
 mod inertia;
 mod joint;
+mod joint_kinds;
 mod kinematics;
 mod model;
 mod parameters;
