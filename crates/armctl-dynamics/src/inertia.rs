@@ -149,12 +149,21 @@ impl Inertia {
             return Err(InertiaError::ImplausibleInertia { largest });
         }
         let i = &self.inertia_com;
-        let scale = i.abs().max().max(f64::MIN_POSITIVE);
+        let own = i.abs().max();
+        // Tolerances are relative to the body's rotational scale, the parallel
+        // axis term m |c|² included: an inertia about the COM derived from
+        // one about the link origin (every model edit, the canonical frames)
+        // carries rounding of ≈ ε (|I_c| + m |c|²), which for a point mass
+        // (I_c = 0) is all there is (−1.6e-16 on the planar 2R); judged
+        // against its own size that noise would fail every check.
+        let scale = own
+            .max(self.mass * self.com.norm_squared())
+            .max(f64::MIN_POSITIVE);
         let asym = (i - i.transpose()).abs().max();
         if asym > 1e-9 * scale {
             return Err(InertiaError::Asymmetric);
         }
-        if scale <= f64::MIN_POSITIVE {
+        if own <= f64::MIN_POSITIVE {
             return Ok(());
         }
         let mut eig = nalgebra::SymmetricEigen::new(*i).eigenvalues;
@@ -249,5 +258,38 @@ mod tests {
             }
             other => panic!("{other:?}"),
         }
+    }
+
+    #[test]
+    fn rounding_noise_is_judged_against_the_body_scale() {
+        // A 1 kg point mass 1 m out whose COM inertia is rounding noise (what
+        // the I_O → I_c round trip leaves): accepted.
+        let noisy = Inertia {
+            mass: 1.0,
+            com: Vector3::new(1.0, 0.0, 0.0),
+            inertia_com: Matrix3::from_diagonal(&Vector3::new(-1.6e-16, 2.2e-16, 0.0)),
+        };
+        assert_eq!(noisy.validate(), Ok(()));
+        // A real defect at that scale still fails.
+        let bad = Inertia {
+            inertia_com: Matrix3::from_diagonal(&Vector3::new(-1e-6, 1e-3, 1e-3)),
+            ..noisy
+        };
+        assert!(matches!(bad.validate(), Err(InertiaError::NotPositive { .. })));
+        // −1e-10 kg m² is noise beside m |c|² = 1 kg m², not beside 1e-3
+        // kg m² with the mass at the origin (the scale is then the inertia's own).
+        let slight = Inertia {
+            inertia_com: Matrix3::from_diagonal(&Vector3::new(-1e-10, 1e-3, 1e-3)),
+            ..noisy
+        };
+        assert_eq!(slight.validate(), Ok(()));
+        let at_origin = Inertia {
+            com: Vector3::zeros(),
+            ..slight
+        };
+        assert!(matches!(
+            at_origin.validate(),
+            Err(InertiaError::NotPositive { .. })
+        ));
     }
 }

@@ -238,3 +238,28 @@ fn scale_masses_scales_the_dynamics_and_rejects_bad_factors() {
     let source = std::error::Error::source(&err).expect("a source");
     assert!(source.to_string().contains("implausible"), "{source}");
 }
+
+/// Every built-in robot scales, including the planar 2R, whose point-mass
+/// links carry a rotational inertia about the COM that is only rounding
+/// noise (≈ 1e-16 after the canonical frames' round trip): the inertia
+/// check judges it against the body's scale (m |c|² included), not against
+/// the noise itself.
+#[test]
+fn scale_masses_accepts_every_built_in_robot() {
+    for name in armctl_dynamics::robots::BUILT_IN {
+        let model = armctl_dynamics::robots::by_name(name).unwrap();
+        for factor in [0.5, 1.5, 2.5] {
+            let scaled = model
+                .scale_masses(factor)
+                .unwrap_or_else(|e| panic!("{name} × {factor}: {e}"));
+            let (mut d, mut ds) = (model.data(), scaled.data());
+            let [q, _, _] = state(model.nv(), 7);
+            let m = crba(&model, &mut d, &q).unwrap().clone();
+            let m_s = crba(&scaled, &mut ds, &q).unwrap();
+            assert!(
+                (m_s - factor * &m).amax() < 1e-12 * m.amax().max(1.0),
+                "{name} × {factor}"
+            );
+        }
+    }
+}
