@@ -135,49 +135,65 @@ pub fn aba<'d>(
     check_arg(m, "qd", qd)?;
     check_arg(m, "tau", tau)?;
     let n = m.jm.len();
+    // Every per-body array as a slice of exactly n: one length check here
+    // instead of one per access in the loops (and no reload of the Vecs'
+    // pointers through `d` after each store).
+    let (jms, q, qd, tau, armature) = (&m.jm[..n], &q[..n], &qd[..n], &tau[..n], &m.armature[..n]);
+    let x = &mut d.x[..n];
+    let xg = &mut d.xg[..n];
+    let v = &mut d.v[..n];
+    let c = &mut d.c[..n];
+    let ia = &mut d.ia[..n];
+    let pa = &mut d.pa[..n];
+    let u = &mut d.u[..n];
+    let d_inv = &mut d.d_inv[..n];
+    let uu = &mut d.uu[..n];
+    let a = &mut d.a[..n];
+    let qdd = &mut d.qdd.as_mut_slice()[..n];
     // Pass 1: velocities, bias accelerations, rigid-body inertias and bias forces.
-    for (i, jm) in m.jm.iter().enumerate() {
-        let x = jm.xform(q[i], &mut d.xg[i]);
-        d.x[i] = x;
+    for i in 0..n {
+        let jm = &jms[i];
+        let xi = jm.xform(q[i], &mut xg[i]);
+        x[i] = xi;
         let vp = if jm.parent == NO_PARENT {
             Motion::ZERO
         } else {
-            d.v[jm.parent]
+            v[jm.parent]
         };
-        let (v, c) = with_joint!(jm, &x, &d.xg[i], |j| {
-            let v = j.inv_motion(&vp).add(&j.s_times(qd[i]));
-            (v, j.cross_s(&v, qd[i]))
+        let (vi, ci) = with_joint!(jm, &xi, &xg[i], |j| {
+            let vi = j.inv_motion(&vp).add(&j.s_times(qd[i]));
+            (vi, j.cross_s(&vi, qd[i]))
         });
-        d.v[i] = v;
-        d.c[i] = c;
-        d.ia[i] = ArtInertia::from_body(&jm.inertia);
-        d.pa[i] = v.cross_force(&jm.inertia.mul_motion(&v));
+        v[i] = vi;
+        c[i] = ci;
+        ia[i] = ArtInertia::from_body(&jm.inertia);
+        pa[i] = vi.cross_force(&jm.inertia.mul_motion(&vi));
     }
     // Pass 2: articulated inertias, leaves to root.
     for i in (0..n).rev() {
-        let jm = &m.jm[i];
-        let ia = d.ia[i];
-        let pa = d.pa[i];
-        let ci = d.c[i];
-        let armature = m.armature[i];
+        let jm = &jms[i];
+        let iai = ia[i];
+        let pai = pa[i];
+        let ci = c[i];
+        let armature = armature[i];
         let taui = tau[i];
-        let step = with_joint!(jm, &d.x[i], &d.xg[i], |j| {
-            let u = ia.times_s(&j);
+        let step = with_joint!(jm, &x[i], &xg[i], |j| {
+            let u = iai.times_s(&j);
             // D = SᵀIᴬS + armature (the rotor spins with the joint rate only).
             let dd = j.s_dot(&u) + armature;
             if dd.is_nan() || dd <= 0.0 || dd.is_infinite() {
                 None
             } else {
                 let dinv = 1.0 / dd;
-                let uu = taui - j.s_dot(&pa);
+                let uu = taui - j.s_dot(&pai);
                 let to_parent = (jm.parent != NO_PARENT).then(|| {
                     let ud = Force {
                         n: u.n * dinv,
                         f: u.f * dinv,
                     };
-                    let mut ia = ia;
+                    let mut ia = iai;
                     ia.sub_outer(&u, &ud);
-                    let mut pa = pa;
+                    let mut pa = pai;
                     pa.add_assign(&ia.mul_motion(&ci));
                     pa.add_assign(&Force {
                         n: ud.n * uu,
@@ -188,18 +204,18 @@ pub fn aba<'d>(
                 Some((u, dinv, uu, to_parent))
             }
         });
-        let Some((u, dinv, uu, to_parent)) = step else {
+        let Some((ui, dinv, uui, to_parent)) = step else {
             return Err(DynamicsError::Singular {
                 joint: m.joints[i].name.clone(),
             });
         };
-        d.u[i] = u;
-        d.d_inv[i] = dinv;
-        d.uu[i] = uu;
+        u[i] = ui;
+        d_inv[i] = dinv;
+        uu[i] = uui;
         if let Some((ia_p, pa_p)) = to_parent {
             let p = jm.parent;
-            d.ia[p].add_assign(&ia_p);
-            d.pa[p].add_assign(&pa_p);
+            ia[p].add_assign(&ia_p);
+            pa[p].add_assign(&pa_p);
         }
     }
     // Pass 3: accelerations, root to leaves.
@@ -207,20 +223,17 @@ pub fn aba<'d>(
         w: Vector3::zeros(),
         v: -m.gravity,
     };
-    for (i, jm) in m.jm.iter().enumerate() {
-        let ap = if jm.parent == NO_PARENT {
-            a0
-        } else {
-            d.a[jm.parent]
-        };
-        let (ci, ui, uu, dinv) = (d.c[i], d.u[i], d.uu[i], d.d_inv[i]);
-        let (qddi, a) = with_joint!(jm, &d.x[i], &d.xg[i], |j| {
-            let a = j.inv_motion(&ap).add(&ci);
-            let qddi = (uu - a.dot(&ui)) * dinv;
-            (qddi, a.add(&j.s_times(qddi)))
+    for i in 0..n {
+        let jm = &jms[i];
+        let ap = if jm.parent == NO_PARENT { a0 } else { a[jm.parent] };
+        let (ci, ui, uui, dinv) = (c[i], u[i], uu[i], d_inv[i]);
+        let (qddi, ai) = with_joint!(jm, &x[i], &xg[i], |j| {
+            let ai = j.inv_motion(&ap).add(&ci);
+            let qddi = (uui - ai.dot(&ui)) * dinv;
+            (qddi, ai.add(&j.s_times(qddi)))
         });
-        d.qdd[i] = qddi;
-        d.a[i] = a;
+        qdd[i] = qddi;
+        a[i] = ai;
     }
     check_result("aba", d.qdd.as_slice())?;
     Ok(&d.qdd)

@@ -29,9 +29,15 @@ pub fn crba<'d>(m: &Model, d: &'d mut Data, q: &[f64]) -> Result<&'d DMatrix<f64
 
 pub(crate) fn crba_pass(m: &Model, d: &mut Data, q: &[f64]) {
     let n = m.jm.len();
-    for (i, jm) in m.jm.iter().enumerate() {
-        d.x[i] = jm.xform(q[i], &mut d.xg[i]);
-        d.ic[i] = jm.inertia;
+    // Per-body arrays as slices of exactly n (one length check each, here).
+    let (jms, q, armature) = (&m.jm[..n], &q[..n], &m.armature[..n]);
+    let x = &mut d.x[..n];
+    let xg = &mut d.xg[..n];
+    let ics = &mut d.ic[..n];
+    let fc = &mut d.fc[..n];
+    for i in 0..n {
+        x[i] = jms[i].xform(q[i], &mut xg[i]);
+        ics[i] = jms[i].inertia;
     }
     let mm = d.mass_matrix.as_mut_slice();
     // Entries between joints on different branches are zero (precomputed
@@ -49,14 +55,13 @@ pub(crate) fn crba_pass(m: &Model, d: &mut Data, q: &[f64]) {
     // joint instead of once per (joint, ancestor) pair, and the columns
     // are contiguous.
     for i in (0..n).rev() {
-        let jm = &m.jm[i];
+        let jm = &jms[i];
         // ic[i] is complete: every child (index > i) has been folded in.
-        let ic = d.ic[i];
+        let ic = ics[i];
         let desc = &m.descendants[i];
-        let fc = &mut d.fc;
-        let to_parent = with_joint!(jm, &d.x[i], &d.xg[i], |j| {
+        let to_parent = with_joint!(jm, &x[i], &xg[i], |j| {
             let f = j.inertia_times_s(&ic);
-            mm[i + i * n] = j.s_dot(&f) + m.armature[i];
+            mm[i + i * n] = j.s_dot(&f) + armature[i];
             for &k in desc {
                 let mik = j.s_dot(&fc[k]);
                 mm[i + k * n] = mik;
@@ -73,7 +78,7 @@ pub(crate) fn crba_pass(m: &Model, d: &mut Data, q: &[f64]) {
             }
         });
         if let Some(to_parent) = to_parent {
-            d.ic[jm.parent].add_assign(&to_parent);
+            ics[jm.parent].add_assign(&to_parent);
         }
     }
 }

@@ -12,13 +12,19 @@ use crate::spatial::{Motion, Se3};
 /// Fills `o_m_i` (internal-frame world poses) for `q` (inputs already checked).
 #[inline]
 pub(crate) fn fk_pass(m: &Model, d: &mut Data, q: &[f64]) {
-    for (i, (jm, qi)) in m.jm.iter().zip(q).enumerate() {
-        let x = jm.xform(*qi, &mut d.xg[i]);
-        d.o_m_i[i] = if jm.parent == NO_PARENT {
-            with_joint!(jm, &x, &d.xg[i], |j| j.to_se3())
+    // Per-body arrays as slices of exactly n (one length check each, here).
+    let n = m.jm.len();
+    let (jms, q) = (&m.jm[..n], &q[..n]);
+    let xg = &mut d.xg[..n];
+    let o_m_i = &mut d.o_m_i[..n];
+    for i in 0..n {
+        let jm = &jms[i];
+        let x = jm.xform(q[i], &mut xg[i]);
+        o_m_i[i] = if jm.parent == NO_PARENT {
+            with_joint!(jm, &x, &xg[i], |j| j.to_se3())
         } else {
-            let op = d.o_m_i[jm.parent];
-            with_joint!(jm, &x, &d.xg[i], |j| j.world(&op))
+            let op = o_m_i[jm.parent];
+            with_joint!(jm, &x, &xg[i], |j| j.world(&op))
         };
     }
     d.poses_in_quaternions = false;
@@ -59,21 +65,26 @@ pub fn forward_kinematics(m: &Model, d: &mut Data, q: &[f64]) -> Result<(), Dyna
     // composing quaternions (8 multiplications for an aligned joint) is
     // cheaper than composing matrices and converting afterwards. The matrix
     // poses are left stale and flagged; `frame_pose` reads whichever is current.
-    for (i, (jm, qi)) in m.jm.iter().zip(q).enumerate() {
+    let n = m.jm.len();
+    let (jms, q) = (&m.jm[..n], &q[..n]);
+    let o_q = &mut d.o_q[..n];
+    let body_poses = &mut d.body_poses[..n];
+    for i in 0..n {
+        let jm = &jms[i];
         let (rw, pw) = if jm.parent == NO_PARENT {
-            jm.world_quaternion(&Quaternion::identity(), &Vector3::zeros(), *qi)
+            jm.world_quaternion(&Quaternion::identity(), &Vector3::zeros(), q[i])
         } else {
-            let pp = d.body_poses[jm.parent].translation.vector;
-            jm.world_quaternion(&d.o_q[jm.parent], &pp, *qi)
+            let pp = body_poses[jm.parent].translation.vector;
+            jm.world_quaternion(&o_q[jm.parent], &pp, q[i])
         };
-        d.o_q[i] = rw;
+        o_q[i] = rw;
         // The public pose is the model frame's (internal frame · Qᵀ); the
         // origins coincide.
         let model_q = match &jm.frame_rot {
             None => rw,
             Some(f) => quat_mul(&rw, f.qt.quaternion()),
         };
-        d.body_poses[i] = Isometry3::from_parts(pw.into(), UnitQuaternion::new_unchecked(model_q));
+        body_poses[i] = Isometry3::from_parts(pw.into(), UnitQuaternion::new_unchecked(model_q));
     }
     d.poses_in_quaternions = true;
     Ok(())

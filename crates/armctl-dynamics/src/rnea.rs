@@ -52,7 +52,9 @@ fn forward<J: JointOps>(
 /// Forward then backward recursion; body forces end in `d.f`, joint forces
 /// in the chosen output. `qd`/`qdd` = None means zero; `grav` false means
 /// no gravity. `ext` is an external force on a body, in body coordinates.
-#[inline]
+/// Inlined into each caller so that its `Option`s and flags are constants
+/// there (the gravity and C q̇ copies drop their dead branches).
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn rnea_pass(
     m: &Model,
@@ -68,47 +70,53 @@ fn rnea_pass(
         w: Vector3::zeros(),
         v: if grav { -m.gravity } else { Vector3::zeros() },
     };
-    for (i, jm) in m.jm.iter().enumerate() {
-        let x = jm.xform(q[i], &mut d.xg[i]);
-        d.x[i] = x;
+    // Per-body arrays as slices of exactly n: one length check here instead
+    // of one per access (and no reload of the Vecs' pointers after stores).
+    let n = m.jm.len();
+    let (jms, q, armature) = (&m.jm[..n], &q[..n], &m.armature[..n]);
+    let qd = qd.map(|x| &x[..n]);
+    let qdd = qdd.map(|x| &x[..n]);
+    let x = &mut d.x[..n];
+    let xg = &mut d.xg[..n];
+    let v = &mut d.v[..n];
+    let a = &mut d.a[..n];
+    let f = &mut d.f[..n];
+    for i in 0..n {
+        let jm = &jms[i];
+        let xi = jm.xform(q[i], &mut xg[i]);
+        x[i] = xi;
         let (vp, ap) = if jm.parent == NO_PARENT {
             (Motion::ZERO, a0)
         } else {
-            (d.v[jm.parent], d.a[jm.parent])
+            (v[jm.parent], a[jm.parent])
         };
         let qdi = qd.map(|qd| qd[i]);
         let qddi = qdd.map(|qdd| qdd[i]);
-        let (v, a, f) = with_joint!(jm, &x, &d.xg[i], |j| forward(
-            &j,
-            &jm.inertia,
-            &vp,
-            &ap,
-            qdi,
-            qddi
-        ));
-        d.v[i] = v;
-        d.a[i] = a;
-        d.f[i] = f;
+        let (vi, ai, fi) = with_joint!(jm, &xi, &xg[i], |j| forward(&j, &jm.inertia, &vp, &ap, qdi, qddi));
+        v[i] = vi;
+        a[i] = ai;
+        f[i] = fi;
     }
     if let Some((body, fe)) = ext {
-        d.f[body].sub_assign(&fe);
+        f[body].sub_assign(&fe);
     }
     let target = match out {
         Out::Tau => &mut d.tau,
         Out::Gravity => &mut d.gravity,
         Out::Coriolis => &mut d.coriolis_times_qd,
     };
-    for i in (0..m.jm.len()).rev() {
-        let jm = &m.jm[i];
-        let fi = d.f[i];
+    let target = &mut target.as_mut_slice()[..n];
+    for i in (0..n).rev() {
+        let jm = &jms[i];
+        let fi = f[i];
         // The rotors' inertial torque (armature ⊙ q̈) acts on the joint only.
         target[i] = match qdd {
-            Some(qdd) => jm.s_dot(&fi) + m.armature[i] * qdd[i],
+            Some(qdd) => jm.s_dot(&fi) + armature[i] * qdd[i],
             None => jm.s_dot(&fi),
         };
         if jm.parent != NO_PARENT {
-            let fp = with_joint!(jm, &d.x[i], &d.xg[i], |j| j.act_force(&fi));
-            d.f[jm.parent].add_assign(&fp);
+            let fp = with_joint!(jm, &x[i], &xg[i], |j| j.act_force(&fi));
+            f[jm.parent].add_assign(&fp);
         }
     }
 }
