@@ -268,8 +268,14 @@ impl ModelBuilder {
         let descendants = (0..n)
             .map(|j| (j + 1..n).filter(|&i| ancestor(j, i)).collect())
             .collect();
+        let link_joints = joints
+            .iter()
+            .zip(&jm)
+            .map(|(j, k)| crate::regressor_pass::LinkJoint::new(j, k.parent))
+            .collect();
         let mut model = Model {
             armature: vec![0.0; n],
+            link_joints,
             branch_pairs,
             descendants,
             name: self.name,

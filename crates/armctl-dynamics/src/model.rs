@@ -137,6 +137,8 @@ pub struct Model {
     pub(crate) is_chain: bool,
     /// Reflected rotor inertia per velocity coordinate (kg m² or kg).
     pub(crate) armature: Vec<f64>,
+    /// The joints in their model (link) frames, as the regressor pass reads them.
+    pub(crate) link_joints: Vec<crate::regressor_pass::LinkJoint>,
 }
 
 impl Model {

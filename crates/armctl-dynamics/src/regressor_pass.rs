@@ -24,9 +24,11 @@ enum Axis {
     General(Vector3<f64>),
 }
 
-/// One joint in its model frames: what the pass reads of it.
-#[derive(Debug, Clone, Copy)]
-struct JointModel {
+/// One joint in its model frames: what the pass reads of it (built once
+/// per model, [`Model::link_joints`](crate::Model), not per call: it
+/// converts the placement's quaternion).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LinkJoint {
     parent: usize,
     prismatic: bool,
     axis: Axis,
@@ -36,8 +38,8 @@ struct JointModel {
     place_identity: bool,
 }
 
-impl JointModel {
-    fn new(j: &Joint, parent: usize) -> JointModel {
+impl LinkJoint {
+    pub(crate) fn new(j: &Joint, parent: usize) -> LinkJoint {
         let a = j.joint_type.axis().into_inner();
         let axis = if a == Vector3::x() {
             Axis::X
@@ -49,7 +51,7 @@ impl JointModel {
             Axis::General(a)
         };
         let placement = Se3::from_isometry(&j.placement);
-        JointModel {
+        LinkJoint {
             parent,
             prismatic: j.joint_type.is_prismatic(),
             axis,
@@ -166,7 +168,7 @@ struct Link {
 }
 
 impl Link {
-    fn new(jm: &JointModel, q: f64) -> Link {
+    fn new(jm: &LinkJoint, q: f64) -> Link {
         if !jm.prismatic && jm.place_identity {
             let p = jm.placement.p.into();
             let (s, c) = crate::trig::sin_cos(q);
@@ -218,7 +220,7 @@ impl Link {
 
 /// `S x` added to a motion.
 #[inline(always)]
-fn add_s(jm: &JointModel, m: &mut M6, x: f64) {
+fn add_s(jm: &LinkJoint, m: &mut M6, x: f64) {
     let o = if jm.prismatic { 3 } else { 0 };
     match jm.axis {
         Axis::X => m[o] += x,
@@ -245,7 +247,7 @@ fn cross_axis(axis: Axis, u: [f64; 3], x: f64) -> [f64; 3] {
 
 /// `m += v × (S x)` (the velocity-product acceleration of the joint).
 #[inline(always)]
-fn add_v_cross_s(jm: &JointModel, m: &mut M6, v: &M6, x: f64) {
+fn add_v_cross_s(jm: &LinkJoint, m: &mut M6, v: &M6, x: f64) {
     let w = [v[0], v[1], v[2]];
     if jm.prismatic {
         let t = cross_axis(jm.axis, w, x);
@@ -457,7 +459,7 @@ pub(crate) fn forward_pass(
     let mut bound = 0.0f64;
     let forces = matches!(pass, Pass::Torque | Pass::SlotineLi { .. });
     for i in 0..m.jm.len() {
-        let jm = &JointModel::new(&m.joints[i], m.jm[i].parent);
+        let jm = &m.link_joints[i];
         let x = Link::new(jm, q[i]);
         ws.x[i] = x;
         let p = jm.parent;
@@ -525,7 +527,7 @@ fn aligned(axis: Axis) -> Option<usize> {
 
 /// The diagonal pair (k = i), where s = S_i is an axis: one row of φ.
 #[inline(always)]
-fn pair_own(jm: &JointModel, c: &BodyColumns) -> [f64; PARAMETERS_PER_BODY] {
+fn pair_own(jm: &LinkJoint, c: &BodyColumns) -> [f64; PARAMETERS_PER_BODY] {
     let Some(ax) = aligned(jm.axis) else {
         let mut s = [0.0; 6];
         add_s(jm, &mut s, 1.0);
@@ -574,7 +576,7 @@ pub(crate) fn project(m: &Model, ws: &mut RegressorScratch, y: &mut [f64], ld: u
     // outside each subtree.
     y.fill(0.0);
     for i in 0..m.jm.len() {
-        let jm = &JointModel::new(&m.joints[i], m.jm[i].parent);
+        let jm = &m.link_joints[i];
         let end = ws.subtree_end[i];
         let mut si = [0.0; 6];
         if velocity_cross {
