@@ -13,15 +13,15 @@
 //!
 //! Usage: `kernel_loop ROBOT KERNEL [CALLS [BATCHES]]`, ROBOT = `ur5` |
 //! `panda` | any built-in name, KERNEL = `rnea` | `aba` | `crba` | `fk` |
-//! `jacobian` | `gravity` | `coriolis_matrix`. With BATCHES it also times
+//! `jacobian` | `gravity` | `coriolis_matrix` | `torque_regressor`. With BATCHES it also times
 //! BATCHES batches of CALLS calls and prints the minimum and median ns per
 //! call (a quick look only: the criterion benches are the measurement).
 
 use std::hint::black_box;
 
 use armctl_dynamics::{
-    aba, coriolis_matrix, crba, forward_kinematics, frame_jacobian, gravity, rnea, robots, Data,
-    DynamicsError, Model, ReferenceFrame,
+    aba, coriolis_matrix, crba, forward_kinematics, frame_jacobian, gravity, rnea, robots, torque_regressor,
+    Data, DynamicsError, Model, ReferenceFrame,
 };
 
 const STATES: usize = 256;
@@ -73,6 +73,9 @@ fn run(m: &Model, d: &mut Data, kernel: &str, calls: usize, s: &[Vec<Vec<f64>>; 
         "gravity" => run_kernel(calls, |i| ok(gravity(m, d, &q[i]).map(|g| g[0]))),
         "coriolis_matrix" => run_kernel(calls, |i| {
             ok(coriolis_matrix(m, d, &q[i], &v[i]).map(|c| c[(0, 0)]))
+        }),
+        "torque_regressor" => run_kernel(calls, |i| {
+            ok(torque_regressor(m, d, &q[i], &v[i], &a[i]).map(|y| y[(0, 0)]))
         }),
         _ => return None,
     })
