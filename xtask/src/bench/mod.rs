@@ -5,11 +5,13 @@
 //! (medians, ratios to the same-run peer, CPU model, load average, compiler).
 //!
 //! Pieces: `cargo_bench` (build, refuse a debug build, discover and run the
-//! criterion benchmarks), `peers` (virtualenv detection, Pinocchio harness,
+//! criterion benchmarks), `machine` (CPU, load, compiler, commit),
+//! `peers` (virtualenv detection, Pinocchio harness,
 //! MuJoCo, the PUMA 560 URDF MuJoCo reads), `report` (pairing, targets,
 //! REPORT.md, summary.json). How to read the report: `docs/performance.md`.
 
 mod cargo_bench;
+mod machine;
 mod peers;
 mod report;
 
@@ -18,8 +20,9 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use cargo_bench::{BenchBinary, Criterion};
+use machine::Machine;
 use peers::Peers;
-use report::{Machine, Round};
+use report::Round;
 
 const USAGE: &str = "\
 cargo xtask bench [--quick] [--rounds N] [--filter TEXT] [--no-peers] [--native] [--out DIR]
@@ -29,7 +32,8 @@ cargo xtask bench [--quick] [--rounds N] [--filter TEXT] [--no-peers] [--native]
     --filter TEXT  only benchmarks whose id contains TEXT (e.g. `ur5/`, `rls`)
     --no-peers     armctl only, even if the peers are installed
     --native       build the benchmarks with -C target-cpu=native (the Pinocchio
-                   harness is -march=native) in target/bench-native; reported as such
+                   harness is -march=native: like for like) in target/bench-native;
+                   reported as such, in target/bench/native unless --out is given
     --out DIR      report directory (default target/bench)
 
 Peers: the virtualenv at $ARMCTL_PEERS (default ~/.cache/armctl-peers),
@@ -57,6 +61,7 @@ fn parse(args: &[String]) -> Result<Options, String> {
         out: PathBuf::from("target/bench"),
     };
     let mut rounds_given = false;
+    let mut out_given = false;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -74,13 +79,20 @@ fn parse(args: &[String]) -> Result<Options, String> {
                 rounds_given = true;
             }
             "--filter" => o.filter = Some(it.next().ok_or("--filter needs a text")?.clone()),
-            "--out" => o.out = PathBuf::from(it.next().ok_or("--out needs a directory")?),
+            "--out" => {
+                o.out = PathBuf::from(it.next().ok_or("--out needs a directory")?);
+                out_given = true;
+            }
             "-h" | "--help" => return Err(String::new()),
             other => return Err(format!("unknown option `{other}`")),
         }
     }
     if o.quick && !rounds_given {
         o.rounds = 1;
+    }
+    // The native build reports beside the generic one, not over it.
+    if o.native && !out_given {
+        o.out = PathBuf::from("target/bench/native");
     }
     Ok(o)
 }
@@ -288,6 +300,12 @@ mod tests {
         assert!(parse(&args("--rounds x")).is_err());
         assert!(parse(&args("--frobnicate")).is_err());
         assert_eq!(parse(&args("--help")), Err(String::new()));
+        // --native reports beside the generic run unless told otherwise.
+        assert_eq!(
+            parse(&args("--native")).unwrap().out,
+            PathBuf::from("target/bench/native")
+        );
+        assert_eq!(parse(&args("--native --out o")).unwrap().out, PathBuf::from("o"));
     }
 
     #[test]
