@@ -19,15 +19,16 @@ use std::hint::black_box;
 
 use armctl_control::{ComputedTorque, Controller};
 use armctl_dynamics::robots;
-use armctl_sim::runner::NoObserver;
-use armctl_sim::{Log, Plant, RigidBodyPlant, RunConfig, Runner, TrajectoryReference};
+use armctl_sim::{
+    Log, NoObserver, Plant, PlantIntrospection, RigidBodyPlant, RunConfig, Runner, TrajectoryReference,
+};
 use armctl_trajectory::QuinticJoint;
 use nalgebra::DVector;
 
 /// One run of the bench's simulated second from rest into `log` (a fresh
 /// log from `Runner::new_log`, made outside so its allocation is not counted).
 #[inline(never)]
-fn run_seconds<P: Plant, C: Controller>(
+fn run_seconds<P: Plant + PlantIntrospection, C: Controller>(
     runner: &mut Runner<P, C, TrajectoryReference>,
     log: &mut Log,
     q0: &[f64],
