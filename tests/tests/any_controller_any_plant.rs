@@ -10,10 +10,8 @@
 //! planned. The same controllers also drive a plant of a user's own that
 //! implements only `Plant`'s five required methods and the tip pose.
 
-use armctl_dynamics::{aba, forward_kinematics, frame_pose, Data, Model};
 use armctl_scenario::{build, load_str, run_built};
-use armctl_sim::{Plant, PlantError, PlantIntrospection, Runner, SimError};
-use nalgebra::Isometry3;
+use armctl_sim::{Plant, Runner};
 use std::path::Path;
 
 const PLANTS: &[(&str, &str)] = &[
@@ -186,56 +184,12 @@ fn a_mismatched_command_kind_without_adapter_is_refused_before_the_run() {
 }
 
 /// A plant of one's own, as a user outside the workspace would write it:
-/// the rigid arm by ABA, semi-implicit Euler, perfect sensors. It
-/// implements the five required `Plant` methods and, of
-/// `PlantIntrospection`, only the tip pose (so the log has hand columns;
-/// energy and joint torques keep their defaults).
-struct UserArm {
-    model: Model,
-    data: Data,
-    t: f64,
-    q: Vec<f64>,
-    qd: Vec<f64>,
-}
-
-impl Plant for UserArm {
-    fn time(&self) -> f64 {
-        self.t
-    }
-    fn q(&self) -> &[f64] {
-        &self.q
-    }
-    fn qd(&self) -> &[f64] {
-        &self.qd
-    }
-    fn set_state(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<(), SimError> {
-        self.t = t;
-        self.q.copy_from_slice(q);
-        self.qd.copy_from_slice(qd);
-        Ok(())
-    }
-    fn step(&mut self, input: &[f64], dt: f64) -> Result<(), PlantError> {
-        let qdd = aba(&self.model, &mut self.data, &self.q, &self.qd, input).map_err(PlantError::Dynamics)?;
-        for i in 0..self.q.len() {
-            self.qd[i] += dt * qdd[i];
-            self.q[i] += dt * self.qd[i];
-        }
-        self.t += dt;
-        Ok(())
-    }
-}
-
-impl PlantIntrospection for UserArm {
-    fn tip_pose_at(&mut self, q: &[f64]) -> Result<Option<Isometry3<f64>>, PlantError> {
-        forward_kinematics(&self.model, &mut self.data, q).map_err(PlantError::Dynamics)?;
-        let pose = frame_pose(&self.model, &self.data, self.model.tip()).map_err(PlantError::Dynamics)?;
-        Ok(Some(pose))
-    }
-    fn tip_pose(&mut self) -> Option<Isometry3<f64>> {
-        forward_kinematics(&self.model, &mut self.data, &self.q).ok()?;
-        frame_pose(&self.model, &self.data, self.model.tip()).ok()
-    }
-}
+/// the rigid arm by ABA, semi-implicit Euler, perfect sensors, the five
+/// required `Plant` methods and, of `PlantIntrospection`, only the tip pose
+/// — the crate's example, included here so both stay one piece of code.
+#[path = "../../crates/armctl-sim/examples/own_plant.rs"]
+mod own_plant;
+use own_plant::MyArm;
 
 /// Every controller (through its adapter where it outputs voltages) drives
 /// the user's own plant above through `Runner` — no `RigidBodyPlant`, no
@@ -256,13 +210,7 @@ fn every_controller_runs_on_a_plant_of_ones_own() {
         let config = *built.runner.config();
         let model = built.true_model.clone();
         let (plant, controller, reference) = built.runner.into_parts();
-        let mut arm = UserArm {
-            data: model.data(),
-            model,
-            t: 0.0,
-            q: vec![0.0; 6],
-            qd: vec![0.0; 6],
-        };
+        let mut arm = MyArm::new(model);
         arm.set_state(0.0, plant.q(), plant.qd()).unwrap();
         let mut runner = Runner::new(arm, controller, reference, config).unwrap();
         let planned = runner.samples();

@@ -11,12 +11,28 @@ use armctl_sim::{Plant, PlantError, PlantIntrospection, RunConfig, Runner, SimEr
 use armctl_trajectory::QuinticJoint;
 use nalgebra::{DVector, Isometry3};
 
-struct MyArm {
+/// The arm at rest at q = 0 (`tests/tests/any_controller_any_plant.rs`
+/// runs every controller on it too).
+pub struct MyArm {
     model: Model,
     data: Data,
     t: f64,
     q: Vec<f64>,
     qd: Vec<f64>,
+}
+
+impl MyArm {
+    /// The rigid `model`, at rest at q = 0, t = 0.
+    pub fn new(model: Model) -> Self {
+        let n = model.nv();
+        MyArm {
+            data: model.data(),
+            model,
+            t: 0.0,
+            q: vec![0.0; n],
+            qd: vec![0.0; n],
+        }
+    }
 }
 
 impl Plant for MyArm {
@@ -58,18 +74,13 @@ impl PlantIntrospection for MyArm {
     }
 }
 
+#[allow(dead_code)] // not called when the test suite includes this file
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = robots::planar_2r(1.0, 1.0, 1.0, 1.0);
     let target = DVector::from_row_slice(&[0.8, -0.5]);
     let path = QuinticJoint::rest_to_rest(&DVector::zeros(2), &target, 1.0)?;
     let controller = ComputedTorque::new(model.clone(), 0.005, &[100.0; 2], &[20.0; 2])?;
-    let arm = MyArm {
-        data: model.data(),
-        model,
-        t: 0.0,
-        q: vec![0.0; 2],
-        qd: vec![0.0; 2],
-    };
+    let arm = MyArm::new(model);
     let reference = TrajectoryReference::joint(path);
     let mut runner = Runner::new(arm, controller, reference, RunConfig::new(0.001, 1.5))?;
     let log = runner.run()?;
