@@ -103,6 +103,12 @@ fn headline(id: &str) -> &'static [&'static str] {
         &["max_hand_error_m_per_segment", "min_singular_value_per_segment"]
     } else if id.starts_with("li_han_3dof_moving_target") {
         &["time_to_within_1cm_s", "final_hand_error_m"]
+    } else if id.starts_with("identify_") {
+        &[
+            "within_3_sigma_fraction",
+            "worst_validation_rms_over_noise_floor",
+            "ls_bodies_not_psd",
+        ]
     } else if id == "slotine_li_puma560" {
         &["error_ratio_adaptive_over_off", "estimate_torque_error_final_n_m"]
     } else if id.contains("constant_gain") {

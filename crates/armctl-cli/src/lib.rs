@@ -1,7 +1,7 @@
 //! The `armctl` command-line tool as a library: the binary (`src/main.rs`)
 //! only calls [`main`]. The command line is declared with clap (derive) here
 //! and in each subcommand's module (`inspect`, `dynamics_cmd`, `run`,
-//! `sweep`, `completions`: one module per subcommand, each with its `Args`
+//! `identify`, `sweep`, `completions`: one module per subcommand, each with its `Args`
 //! and a `main` returning `Result<(), CliError>`); only [`main`] turns errors
 //! into a message on stderr and an exit status (`docs/cli.md`).
 //!
@@ -12,6 +12,7 @@
 mod completions;
 mod dynamics_cmd;
 pub mod error;
+mod identify;
 mod inspect;
 mod io;
 mod outdir;
@@ -49,6 +50,8 @@ enum Command {
     Dynamics(dynamics_cmd::DynamicsArgs),
     /// Run one scenario and write its log, summary and figures.
     Run(run::RunArgs),
+    /// Identify a simulated arm's inertial parameters from an identification scenario.
+    Identify(identify::IdentifyArgs),
     /// Run many scenarios, or a sweep file's grid, and tabulate the results.
     Sweep(sweep::SweepArgs),
     /// Join the summary tables of a sharded sweep (`sweep --shard I/N`).
@@ -65,6 +68,7 @@ fn dispatch(cli: Cli) -> Result<(), CliError> {
         Command::Inspect(a) => inspect::main(a),
         Command::Dynamics(a) => dynamics_cmd::main(a),
         Command::Run(a) => run::main(a, msg),
+        Command::Identify(a) => identify::main(a, msg),
         Command::Sweep(a) => sweep::main(a, msg),
         Command::SweepMerge(a) => sweep_merge::main(a),
         Command::Plot(a) => plot::main(a),

@@ -11,6 +11,7 @@
 mod build;
 mod error;
 pub mod figures;
+pub mod identify;
 mod load;
 mod progress;
 mod run;

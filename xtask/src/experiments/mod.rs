@@ -9,6 +9,7 @@
 //! `docs/reproduce.md`).
 
 pub mod extras;
+pub mod identify;
 pub mod koivo_guo;
 pub mod li_han;
 pub mod li_han_puma;
@@ -364,6 +365,24 @@ pub fn registry() -> Vec<Experiment> {
             "Issue 13 (not a paper claim): the Slotine–Li adaptive controller, started from a model with every mass and inertia +50 %, tracks after adaptation at least three times better than the same controller with adaptation off, and its estimate converges in the excited directions.",
             extras::SLOTINE_LI_CRITERION,
             extras::slotine_li_puma560,
+        ),
+        e(
+            "identify_puma560",
+            Paper::Extra,
+            Extra,
+            "Extra: simulated identification of the PUMA 560 (rigid body, armature, viscous friction)",
+            "Issue 13 (not a paper claim): from measured positions and noisy drive torques of a simulated, optimised excitation, the base parameters are recovered within their stated σ, the estimate predicts the torques of a fresh trajectory to the noise floor, and the physically consistent estimate is PSD on every body.",
+            identify::CRITERION,
+            identify::identify_puma560,
+        ),
+        e(
+            "identify_ur5",
+            Paper::Extra,
+            Extra,
+            "Extra: simulated identification of the UR5 (rigid body)",
+            "Issue 13 (not a paper claim): as identify_puma560, for the UR5.",
+            identify::CRITERION,
+            identify::identify_ur5,
         ),
     ]
 }

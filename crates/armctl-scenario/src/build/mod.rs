@@ -10,7 +10,7 @@
 mod controller;
 mod plant;
 mod reference;
-mod robot;
+pub(crate) mod robot;
 mod warnings;
 
 pub use controller::{BoxedController, ControllerContext, ControllerFactory};

@@ -3,7 +3,7 @@
 //! (payload, mass scale).
 
 use crate::error::{at, Problem, ScenarioError};
-use crate::schema::PlantSpec;
+use crate::schema::{PlantSpec, RobotSpec};
 use crate::Loaded;
 use armctl_dynamics::units::pounds;
 use armctl_dynamics::{robots, Model};
@@ -13,12 +13,16 @@ use nalgebra::Vector3;
 /// ur5 and panda included, so an installed binary needs no source tree) or
 /// a URDF path relative to the scenario file.
 pub(crate) fn model(loaded: &Loaded) -> Result<Model, ScenarioError> {
-    let spec = &loaded.scenario.robot;
+    model_of(&loaded.scenario.robot, &loaded.base_dir)
+}
+
+/// The robot of a `[robot]` table, URDF paths relative to `base_dir`.
+pub(crate) fn model_of(spec: &RobotSpec, base_dir: &std::path::Path) -> Result<Model, ScenarioError> {
     let name = spec.model.as_str();
     let model = if robots::BUILT_IN.contains(&name) {
         robots::by_name(name)
     } else {
-        let path = loaded.base_dir.join(name);
+        let path = base_dir.join(name);
         if !path.is_file() && !name.ends_with(".urdf") && !name.contains('/') {
             return Err(ScenarioError::invalid(
                 "robot.model",
