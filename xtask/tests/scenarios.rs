@@ -1,4 +1,5 @@
-//! Every reproduce scenario file parses with the simulator's scenario loader,
+//! Every reproduce scenario file parses with the scenario loader (the
+//! `identify_*` files with the identification loader),
 //! and every gain in it is the one the rules of `xtask/src/gains.rs` give
 //! (so no number in the files is hand-tuned to a result).
 
@@ -20,8 +21,17 @@ fn every_scenario_parses() {
     let files = scenario_files();
     assert!(files.len() >= 15, "{} scenario files", files.len());
     for f in files {
-        if let Err(e) = armctl_scenario::load(&f) {
-            panic!("{}: {e}", f.display());
+        // identify_*.toml are identification scenarios (their own schema)
+        let identify = f
+            .file_name()
+            .is_some_and(|n| n.to_string_lossy().starts_with("identify_"));
+        let result = if identify {
+            armctl_scenario::identify::load_identification(&f).map(drop)
+        } else {
+            armctl_scenario::load(&f).map(drop)
+        };
+        if let Err(e) = result {
+            panic!("{}: {}", f.display(), armctl_scenario::error_chain(&e));
         }
     }
 }

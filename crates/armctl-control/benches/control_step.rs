@@ -1,4 +1,5 @@
-//! One control step of every controller on the PUMA 560, with one RNEA
+//! One control step of every controller on the PUMA 560 (Slotine–Li
+//! included), with one RNEA
 //! pass (inverse dynamics) measured in the same run as the peer:
 //! docs/performance.md reports each step as a multiple of it.
 
@@ -162,6 +163,18 @@ fn bench(c: &mut Criterion) {
                 )
                 .unwrap(),
             ),
+        ),
+        (
+            // every body parameter adapted (60 columns): the regressor
+            // Y(q, q̇, q̇_r, q̈_r), τ = Y θ̂ − K_D s and θ̂ += T (−Γ Yᵀ s)
+            "slotine_li",
+            Box::new({
+                let theta0 = model.dynamic_parameters();
+                let gamma = relative_gamma(theta0.as_slice(), n, 1e-3);
+                let mut config = SlotineLiConfig::new(t, vec![5.0; n], kd.clone(), 0.0);
+                config.gamma = gamma;
+                SlotineLi::new(model.clone(), config).unwrap()
+            }),
         ),
     ];
     for (name, mut ctrl) in controllers {

@@ -73,7 +73,7 @@ pub fn load_str(text: &str, origin: &str, base_dir: &Path) -> Result<Loaded, Sce
     })
 }
 
-fn read(path: &Path) -> Result<String, ScenarioError> {
+pub(crate) fn read(path: &Path) -> Result<String, ScenarioError> {
     std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
         path: path.to_path_buf(),
         source,

@@ -99,10 +99,7 @@ pub fn load_identification_str(
 /// Reads and parses an identification scenario file (name: the file stem unless given).
 pub fn load_identification(path: impl AsRef<Path>) -> Result<LoadedIdentification, ScenarioError> {
     let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = crate::load::read(path)?;
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let mut loaded = load_identification_str(&text, &path.display().to_string(), &base)?;
     if loaded.spec.name.is_none() {
