@@ -10,7 +10,7 @@ use nalgebra::{Matrix3, Vector3};
 use crate::joint::rodrigues;
 use crate::model::{Joint, Model, NO_PARENT};
 use crate::regressor::PARAMETERS_PER_BODY;
-use crate::spatial::{sym_ix, BodyInertia, Force, Motion, Se3};
+use crate::spatial::{mat3_mul, sym_ix, BodyInertia, Force, Motion, Se3};
 
 /// Direction of a joint axis in its model (link) frame: `+e_k` exactly, or
 /// anything else. The regressor's parameters are Pinocchio's, in the link
@@ -80,10 +80,28 @@ impl LinkJoint {
             };
         }
         let (s, c) = crate::trig::sin_cos(q);
-        Se3 {
-            r: pl.r * rodrigues(&a, s, c),
-            p: pl.p,
+        // A rotation about e_k mixes two columns of the placement's rotation
+        // (e_k1 → c e_k1 + s e_k2, e_k2 → −s e_k1 + c e_k2, (k, k1, k2)
+        // cyclic): 12 multiplications instead of a Rodrigues matrix and a
+        // full 3×3 product (most Panda joints: rotated placements, z axes).
+        let (k1, k2) = match self.axis {
+            Axis::X => (1, 2),
+            Axis::Y => (2, 0),
+            Axis::Z => (0, 1),
+            Axis::General(_) => {
+                return Se3 {
+                    r: mat3_mul(&pl.r, &rodrigues(&a, s, c)),
+                    p: pl.p,
+                };
+            }
+        };
+        let mut r = pl.r;
+        for i in 0..3 {
+            let (x, y) = (pl.r[(i, k1)], pl.r[(i, k2)]);
+            r[(i, k1)] = c * x + s * y;
+            r[(i, k2)] = c * y - s * x;
         }
+        Se3 { r, p: pl.p }
     }
 }
 
