@@ -181,7 +181,8 @@ pub fn aba<'d>(
             let u = iai.times_s(&j);
             // D = SᵀIᴬS + armature (the rotor spins with the joint rate only).
             let dd = j.s_dot(&u) + armature;
-            if dd.is_nan() || dd <= 0.0 || dd.is_infinite() {
+            // Not (finite and positive): NaN, ≤ 0 or +∞.
+            if !(dd > 0.0 && dd < f64::INFINITY) {
                 None
             } else {
                 let dinv = 1.0 / dd;
