@@ -45,16 +45,6 @@ impl Axis {
     }
 
     #[inline(always)]
-    fn dot(&self, x: &Vector3<f64>) -> f64 {
-        match self {
-            Axis::X => x.x,
-            Axis::Y => x.y,
-            Axis::Z => x.z,
-            Axis::General(a) => a.dot(x),
-        }
-    }
-
-    #[inline(always)]
     fn scaled(&self, s: f64) -> Vector3<f64> {
         match self {
             Axis::X => Vector3::new(s, 0.0, 0.0),
@@ -451,17 +441,6 @@ impl JointModel {
             quat_times_joint(pq, &self.axis, s, c),
             pp + quat_rotate(pq, &self.trans),
         )
-    }
-
-    /// `Sᵀ f` (unspecialised).
-    #[inline(always)]
-    pub(crate) fn s_dot(&self, f: &Force) -> f64 {
-        self.sign
-            * if self.prismatic {
-                self.axis.dot(&f.f)
-            } else {
-                self.axis.dot(&f.n)
-            }
     }
 
     /// The body inertia in the model frame (the builder's / URDF's axes).

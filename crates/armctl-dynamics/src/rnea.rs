@@ -109,13 +109,17 @@ fn rnea_pass(
     for i in (0..n).rev() {
         let jm = &jms[i];
         let fi = f[i];
+        // One joint-kind dispatch for both Sᵀf and the force to the parent.
+        let (sf, fp) = with_joint!(jm, &x[i], &xg[i], |j| (
+            j.s_dot(&fi),
+            (jm.parent != NO_PARENT).then(|| j.act_force(&fi))
+        ));
         // The rotors' inertial torque (armature ⊙ q̈) acts on the joint only.
         target[i] = match qdd {
-            Some(qdd) => jm.s_dot(&fi) + armature[i] * qdd[i],
-            None => jm.s_dot(&fi),
+            Some(qdd) => sf + armature[i] * qdd[i],
+            None => sf,
         };
-        if jm.parent != NO_PARENT {
-            let fp = with_joint!(jm, &x[i], &xg[i], |j| j.act_force(&fi));
+        if let Some(fp) = fp {
             f[jm.parent].add_assign(&fp);
         }
     }
