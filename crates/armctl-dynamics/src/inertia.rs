@@ -127,7 +127,9 @@ impl Inertia {
     /// Checks physical consistency: finite, mass ≥ 0, inertia symmetric,
     /// positive semi-definite, principal moments obeying the triangle
     /// inequality, magnitudes within [`MAX_MASS`], [`MAX_LENGTH`],
-    /// [`MAX_INERTIA`]. Returns the first problem found.
+    /// [`MAX_INERTIA`]. Returns the first problem found. The symmetry,
+    /// positivity and triangle tolerances are 1e-9 × max(|I_c|, m |c|²):
+    /// relative to the body's rotational scale about its link origin.
     pub fn validate(&self) -> Result<(), InertiaError> {
         if !self.mass.is_finite() || !self.com.iter().all(|x| x.is_finite()) {
             return Err(InertiaError::NonFiniteMass);
