@@ -176,6 +176,22 @@ fn bench(c: &mut Criterion) {
                 SlotineLi::new(model.clone(), config).unwrap()
             }),
         ),
+        (
+            // the same plus the composite part: Y_p, Y_ct and Y_g, the
+            // filters of W and τ_f, and θ̂ −= T κ Γ Wᵀ e
+            "composite_slotine_li",
+            Box::new({
+                let theta0 = model.dynamic_parameters();
+                let gamma = relative_gamma(theta0.as_slice(), n, 1e-3);
+                let mut config = SlotineLiConfig::new(t, vec![5.0; n], kd.clone(), 0.0);
+                config.gamma = gamma;
+                config.composite = Some(armctl_control::CompositeConfig {
+                    filter_bandwidth: 20.0,
+                    kappa: 1e-3,
+                });
+                SlotineLi::new(model.clone(), config).unwrap()
+            }),
+        ),
     ];
     for (name, mut ctrl) in controllers {
         let mut cmd = vec![0.0; n];

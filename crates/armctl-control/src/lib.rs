@@ -73,7 +73,7 @@ pub use motor::{
     PUMA560_TORQUE_CONSTANT, STANFORD_TABLE,
 };
 pub use reset::ResetSchedule;
-pub use slotine_li::{relative_gamma, SlotineLi, SlotineLiConfig};
+pub use slotine_li::{relative_gamma, CompositeConfig, SlotineLi, SlotineLiConfig};
 pub use stc::{
     koivo_guo_law, BlockStc, BlockStcConfig, BlockWeight, DegeneratePolicy, EpsilonPolicy, GainFloor,
     SisoStc, SisoStcConfig, VelocityReference,

@@ -22,6 +22,22 @@
 //! the V above. A Γ entry of zero freezes that parameter; Γ = 0 is the same
 //! controller with adaptation off (a fixed-model passivity-based law).
 //! Every step is allocation-free.
+//!
+//! **Composite adaptation** ([`SlotineLiConfig::composite`]; Slotine & Li
+//! 1989, "Composite adaptive control of robot manipulators", Automatica
+//! 25(4)): the same law, with the prediction error of the filtered-torque
+//! regression τ_f = W θ added to the adaptation,
+//!
+//! ```text
+//! θ̂̇ = −Γ (Yᵀ s + κ Wᵀ e),   e = W θ̂ − τ_f
+//! ```
+//!
+//! W and τ_f = H[τ] (H = a/(p + a), τ the torque the actuators applied,
+//! [`Controller::applied`]) are built in the `composite` module without q̈
+//! (its docs give the identity and the discretisation). Along the loop
+//! e = W θ̃, so V̇ = −sᵀ K_D s − κ |e|² ≤ 0: the same V, and the parameters
+//! also converge in the directions the torque excites, not only those the
+//! tracking error does.
 
 use crate::interface::{
     Actuation, ControlError, Controller, ControllerInfo, Measurement, Reference, ReferenceKind,
@@ -30,6 +46,11 @@ use crate::util;
 use armctl_dynamics::{self as dynamics, Data, JointTerms, Model};
 use armctl_trajectory::JointSample;
 use nalgebra::DMatrix;
+
+mod composite;
+
+pub use composite::CompositeConfig;
+use composite::FilteredRegression;
 
 /// Settings of [`SlotineLi`].
 #[derive(Debug, Clone, PartialEq)]
@@ -48,6 +69,8 @@ pub struct SlotineLiConfig {
     /// θ̂(0); `None` takes the controller's model ([`JointTerms::parameters`]
     /// with zero friction).
     pub initial: Option<Vec<f64>>,
+    /// Composite adaptation (module docs); `None` is the plain law.
+    pub composite: Option<CompositeConfig>,
 }
 
 impl SlotineLiConfig {
@@ -60,6 +83,7 @@ impl SlotineLiConfig {
             gamma: vec![gamma],
             terms: JointTerms::NONE,
             initial: None,
+            composite: None,
         }
     }
 }
@@ -170,6 +194,7 @@ pub struct SlotineLi {
     theta0: Vec<f64>,
     theta_dot: Vec<f64>,
     names: Vec<String>,
+    composite: Option<FilteredRegression>,
 }
 
 impl SlotineLi {
@@ -220,6 +245,15 @@ impl SlotineLi {
         };
         let names = terms.parameter_names(&model);
         let data = model.data();
+        let composite = match config.composite {
+            Some(c) => Some(FilteredRegression::new(c, config.period, n, p)?),
+            None => None,
+        };
+        let name = if composite.is_some() {
+            "composite_slotine_li"
+        } else {
+            "slotine_li"
+        };
         Ok(SlotineLi {
             law: Law {
                 data,
@@ -233,17 +267,12 @@ impl SlotineLi {
                 s: vec![0.0; n],
                 model,
             },
-            info: ControllerInfo::new(
-                "slotine_li",
-                n,
-                config.period,
-                ReferenceKind::Joint,
-                Actuation::Torque,
-            )?,
+            info: ControllerInfo::new(name, n, config.period, ReferenceKind::Joint, Actuation::Torque)?,
             theta: theta0.clone(),
             theta_dot: vec![0.0; p],
             theta0,
             names,
+            composite,
         })
     }
 
@@ -309,6 +338,118 @@ impl SlotineLi {
             });
         }
         self.law.evaluate(f64::NAN, q, qd, r, theta, tau, theta_dot)
+    }
+
+    /// The composite settings, if any.
+    pub fn composite(&self) -> Option<CompositeConfig> {
+        self.composite.as_ref().map(|c| c.config)
+    }
+
+    /// The filtered-torque regression at the last sample of a composite
+    /// controller: (W, τ_f, e = W θ̂ − τ_f), W n × p; `None` for the plain
+    /// law or before the first step.
+    pub fn filtered_regression(&self) -> Option<(&DMatrix<f64>, &[f64], &[f64])> {
+        self.composite
+            .as_ref()
+            .map(|c| (&c.w, c.tau_f.as_slice(), c.e.as_slice()))
+    }
+
+    /// The unfiltered signals of the composite regression at (q, q̇), for a
+    /// caller that integrates the filters itself: Y_p (M q̇ = Y_p θ) into
+    /// `yp` and D = Y_g − Y_ct (+ friction columns) into `direct`, both
+    /// n × p; then W = a (Y_p − H[Y_p]) + H[D] (`composite` module docs).
+    /// Allocation-free; uses the regressor scratch.
+    ///
+    /// Errors: wrong lengths, a state the model rejects.
+    pub fn composite_signals(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        yp: &mut DMatrix<f64>,
+        direct: &mut DMatrix<f64>,
+    ) -> Result<(), ControlError> {
+        let n = self.law.model.nv();
+        for (what, len) in [("q", q.len()), ("qd", qd.len())] {
+            if len != n {
+                return Err(ControlError::DimensionMismatch {
+                    what: what.to_string(),
+                    expected: n,
+                    got: len,
+                });
+            }
+        }
+        let law = &mut self.law;
+        for (what, m) in [("yp", &*yp), ("direct", &*direct)] {
+            if m.shape() != law.y.shape() {
+                return Err(ControlError::DimensionMismatch {
+                    what: what.to_string(),
+                    expected: law.y.len(),
+                    got: m.len(),
+                });
+            }
+        }
+        // q̇ = q̈ = 0 for the gravity columns: the reference scratch, zeroed.
+        law.qd_ref.fill(0.0);
+        composite::signals(
+            &law.model,
+            &mut law.data,
+            law.terms,
+            q,
+            qd,
+            &law.qd_ref,
+            &mut law.y,
+            yp,
+            direct,
+        )
+        .map_err(util::model_error(f64::NAN))
+    }
+
+    /// The continuous-time composite law: [`SlotineLi::law`], then
+    /// θ̂̇ −= κ Γ Wᵀ (W θ̂ − τ_f) with the caller's W (n × p) and τ_f.
+    /// Allocation-free.
+    ///
+    /// Errors: those of [`SlotineLi::law`]; a controller without composite
+    /// settings; wrong shapes of W or τ_f.
+    #[allow(clippy::too_many_arguments)]
+    pub fn composite_law(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        r: &JointSample,
+        theta: &[f64],
+        w: &DMatrix<f64>,
+        tau_f: &[f64],
+        tau: &mut [f64],
+        theta_dot: &mut [f64],
+        e: &mut [f64],
+    ) -> Result<(), ControlError> {
+        let Some(kappa) = self.composite.as_ref().map(|c| c.config.kappa) else {
+            return Err(ControlError::InvalidParameter {
+                name: "composite".to_string(),
+                reason: "the controller has no composite settings".to_string(),
+            });
+        };
+        if w.shape() != self.law.y.shape() {
+            return Err(ControlError::DimensionMismatch {
+                what: "W".to_string(),
+                expected: self.law.y.len(),
+                got: w.len(),
+            });
+        }
+        let n = self.law.model.nv();
+        for (what, len) in [("tau_f", tau_f.len()), ("e", e.len())] {
+            if len != n {
+                return Err(ControlError::DimensionMismatch {
+                    what: what.to_string(),
+                    expected: n,
+                    got: len,
+                });
+            }
+        }
+        self.law(q, qd, r, theta, tau, theta_dot)?;
+        composite::prediction_error(w, theta, tau_f, e);
+        composite::add_prediction_term(w, e, kappa, &self.law.gamma, theta_dot);
+        Ok(())
     }
 
     /// V = ½ sᵀ M(q) s + ½ θ̃ᵀ Γ⁻¹ θ̃ with θ̃ = `theta` − `truth`, M(q) s
@@ -396,6 +537,14 @@ impl Controller for SlotineLi {
     }
     fn reset(&mut self) {
         self.theta.copy_from_slice(&self.theta0);
+        if let Some(c) = &mut self.composite {
+            c.reset();
+        }
+    }
+    fn applied(&mut self, applied: &[f64]) {
+        if let Some(c) = &mut self.composite {
+            c.set_applied(applied);
+        }
     }
     fn step(
         &mut self,
@@ -404,7 +553,7 @@ impl Controller for SlotineLi {
         command: &mut [f64],
     ) -> Result<(), ControlError> {
         // on any error the command is left all zeros (`Controller::step`)
-        util::zeroed_on_error(command, |command| {
+        let result = util::zeroed_on_error(command, |command| {
             let n = self.info.dof();
             util::check_command(command, n)?;
             util::check_measurement(m, n)?;
@@ -418,6 +567,22 @@ impl Controller for SlotineLi {
                 command,
                 &mut self.theta_dot,
             )?;
+            if let Some(c) = &mut self.composite {
+                let law = &mut self.law;
+                c.sample(
+                    &law.model,
+                    &mut law.data,
+                    law.terms,
+                    m.t,
+                    m.q.as_slice(),
+                    m.qd.as_slice(),
+                    &self.theta,
+                )?;
+                composite::add_prediction_term(&c.w, &c.e, c.config.kappa, &law.gamma, &mut self.theta_dot);
+                // Until `applied` says otherwise, the command is what the
+                // actuators apply over the next period.
+                c.set_applied(command);
+            }
             if let Some(c) = self.theta_dot.iter().position(|x| !x.is_finite()) {
                 return Err(ControlError::NonFiniteAdaptation { t: m.t, parameter: c });
             }
@@ -425,7 +590,13 @@ impl Controller for SlotineLi {
                 *th += self.info.period() * d;
             }
             Ok(())
-        })
+        });
+        if result.is_err() {
+            if let Some(c) = &mut self.composite {
+                c.set_applied(command);
+            }
+        }
+        result
     }
     fn parameter_names(&self) -> Vec<String> {
         self.names.clone()

@@ -131,6 +131,21 @@ fn every_controller_steps_without_allocating() {
             )
             .unwrap(),
         ),
+        // composite: three more regressors, the filters and κ Γ Wᵀ e
+        Box::new(
+            SlotineLi::new(
+                model.scale_masses(1.5).unwrap(),
+                SlotineLiConfig {
+                    terms: armctl_dynamics::JointTerms::ALL,
+                    composite: Some(armctl_control::CompositeConfig {
+                        filter_bandwidth: 20.0,
+                        kappa: 1e-3,
+                    }),
+                    ..SlotineLiConfig::new(t, vec![5.0; n], vec![20.0; n], 0.1)
+                },
+            )
+            .unwrap(),
+        ),
         Box::new(SisoStc::new(n, SisoStcConfig::guarded(0.016, n)).unwrap()),
         // resets inside the counted window (samples at k ms, 50..250)
         Box::new(

@@ -15,11 +15,16 @@
 //! The test asserts V(k+1) − V(k) ≤ 2 δ_k + 10⁻¹² (1 + V(k)), and the energy
 //! balance |V(t_f) − V(0) + ∫ sᵀ K_D s| ≤ 10⁻³ ∫ sᵀ K_D s + 10⁻⁹ (1 + V(0))
 //! (∫ by Simpson's rule on the half steps).
+//!
+//! Composite law (Slotine & Li 1989): the filter states H[Y_p], H[D] and
+//! τ_f = H[τ] join the state and are integrated with it; the dissipation
+//! is then sᵀ K_D s + κ |e|², e = W θ̂ − τ_f, and the same bounds apply.
 #![allow(clippy::needless_range_loop)]
 
-use armctl_control::{Controller, Measurement, Reference, SlotineLi, SlotineLiConfig};
+use armctl_control::{CompositeConfig, Controller, Measurement, Reference, SlotineLi, SlotineLiConfig};
 use armctl_dynamics::{self as dynamics, robots, JointTerms, Model};
 use armctl_trajectory::JointSample;
+use nalgebra::DMatrix;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 
@@ -56,6 +61,14 @@ struct Loop {
     tau: Vec<f64>,
     /// +1: the controller's θ̂̇; −1: the wrong-sign law (the failing check).
     sign: f64,
+    /// Composite law: (a, κ) and scratch for Y_p, D, W.
+    composite: Option<(f64, f64)>,
+    /// Count κ |e|² in the dissipation (false: the failing check).
+    count_prediction: bool,
+    yp: DMatrix<f64>,
+    direct: DMatrix<f64>,
+    w: DMatrix<f64>,
+    e: Vec<f64>,
 }
 
 #[derive(Clone)]
@@ -63,15 +76,58 @@ struct State {
     q: Vec<f64>,
     qd: Vec<f64>,
     theta: Vec<f64>,
+    /// Composite filter states, column-major: H[Y_p] (n·p), H[D] (n·p),
+    /// τ_f (n); empty for the plain law.
+    filt: Vec<f64>,
 }
 
 impl Loop {
+    /// Y_p, D and W = a (Y_p − H[Y_p]) + H[D] at the state; τ_f's slice.
+    fn regression<'x>(&mut self, a: f64, x: &'x State) -> &'x [f64] {
+        self.controller
+            .composite_signals(&x.q, &x.qd, &mut self.yp, &mut self.direct)
+            .expect("signals");
+        let np = self.yp.len();
+        let (hp, rest) = x.filt.split_at(np);
+        let (hd, tau_f) = rest.split_at(np);
+        for i in 0..np {
+            self.w.as_mut_slice()[i] = a * (self.yp.as_slice()[i] - hp[i]) + hd[i];
+        }
+        tau_f
+    }
+
     fn deriv(&mut self, t: f64, x: &State) -> State {
         self.reference.at(t, &mut self.r);
         let mut theta_dot = vec![0.0; x.theta.len()];
-        self.controller
-            .law(&x.q, &x.qd, &self.r, &x.theta, &mut self.tau, &mut theta_dot)
-            .expect("law");
+        let mut filt = vec![0.0; x.filt.len()];
+        if let Some((a, _)) = self.composite {
+            let tau_f = self.regression(a, x);
+            self.controller
+                .composite_law(
+                    &x.q,
+                    &x.qd,
+                    &self.r,
+                    &x.theta,
+                    &self.w,
+                    tau_f,
+                    &mut self.tau,
+                    &mut theta_dot,
+                    &mut self.e,
+                )
+                .expect("composite law");
+            let np = self.yp.len();
+            for i in 0..np {
+                filt[i] = a * (self.yp.as_slice()[i] - x.filt[i]);
+                filt[np + i] = a * (self.direct.as_slice()[i] - x.filt[np + i]);
+            }
+            for j in 0..self.tau.len() {
+                filt[2 * np + j] = a * (self.tau[j] - x.filt[2 * np + j]);
+            }
+        } else {
+            self.controller
+                .law(&x.q, &x.qd, &self.r, &x.theta, &mut self.tau, &mut theta_dot)
+                .expect("law");
+        }
         let qdd = dynamics::aba(&self.plant, &mut self.data, &x.q, &x.qd, &self.tau)
             .expect("aba")
             .as_slice()
@@ -81,6 +137,7 @@ impl Loop {
             q: x.qd.clone(),
             qd: qdd,
             theta: theta_dot,
+            filt,
         }
     }
 
@@ -89,6 +146,7 @@ impl Loop {
             q: x.q.iter().zip(&k.q).map(|(x, k)| x + a * k).collect(),
             qd: x.qd.iter().zip(&k.qd).map(|(x, k)| x + a * k).collect(),
             theta: x.theta.iter().zip(&k.theta).map(|(x, k)| x + a * k).collect(),
+            filt: x.filt.iter().zip(&k.filt).map(|(x, k)| x + a * k).collect(),
         };
         let k1 = self.deriv(t, x);
         let k2 = self.deriv(t + h / 2.0, &add(x, h / 2.0, &k1));
@@ -103,6 +161,9 @@ impl Loop {
         }
         for (i, o) in out.theta.iter_mut().enumerate() {
             *o += h / 6.0 * (k1.theta[i] + 2.0 * k2.theta[i] + 2.0 * k3.theta[i] + k4.theta[i]);
+        }
+        for (i, o) in out.filt.iter_mut().enumerate() {
+            *o += h / 6.0 * (k1.filt[i] + 2.0 * k2.filt[i] + 2.0 * k3.filt[i] + k4.filt[i]);
         }
         out
     }
@@ -120,6 +181,13 @@ impl Loop {
         for j in 0..x.q.len() {
             let s = (x.qd[j] - self.r.qd[j]) + LAMBDA[j % LAMBDA.len()] * (x.q[j] - self.r.q[j]);
             dissipation += self.kd[j] * s * s;
+        }
+        // κ |e|², e = W θ̂ − τ_f recomputed from the state.
+        if let (Some((a, kappa)), true) = (self.composite, self.count_prediction) {
+            let tau_f = self.regression(a, x).to_vec();
+            let e = &self.w * nalgebra::DVector::from_column_slice(&x.theta)
+                - nalgebra::DVector::from_column_slice(&tau_f);
+            dissipation += kappa * e.norm_squared();
         }
         (v, dissipation)
     }
@@ -167,6 +235,19 @@ fn robot(index: usize) -> Model {
 }
 
 fn case(robot_index: usize, scale: f64, kd: f64, gamma: f64, seed: u64) -> (Loop, State) {
+    composite_case(robot_index, scale, kd, gamma, seed, None)
+}
+
+/// `composite`: (a, κ_rel) with κ = κ_rel / Σ_c Γ_c |Y_c|² of the torque
+/// regressor at the start (so κ Γ Wᵀ W is about κ_rel/s whatever the robot).
+fn composite_case(
+    robot_index: usize,
+    scale: f64,
+    kd: f64,
+    gamma: f64,
+    seed: u64,
+    composite: Option<(f64, f64)>,
+) -> (Loop, State) {
     let plant = robot(robot_index);
     let n = plant.nv();
     // K_D per joint = rate × M_jj(q = 0): the same closed-loop bandwidth on
@@ -188,7 +269,8 @@ fn case(robot_index: usize, scale: f64, kd: f64, gamma: f64, seed: u64) -> (Loop
         initial: Some(initial),
         ..SlotineLiConfig::new(1e-3, lambda(n), kd.clone(), 0.0)
     };
-    let controller = SlotineLi::new(plant.clone(), cfg).unwrap();
+    let gammas = cfg.gamma.clone();
+    let mut controller = SlotineLi::new(plant.clone(), cfg.clone()).unwrap();
     let mut rng = armctl_rng::SplitMix64::new(seed);
     let mut next = || rng.uniform();
     let reference = Sine {
@@ -199,11 +281,37 @@ fn case(robot_index: usize, scale: f64, kd: f64, gamma: f64, seed: u64) -> (Loop
     };
     let mut r = JointSample::zeros(n);
     reference.at(0.0, &mut r);
-    let x0 = State {
+    let mut x0 = State {
         q: (0..n).map(|j| r.q[j] + 0.2 * (next() - 0.5)).collect(),
         qd: (0..n).map(|j| r.qd[j] + 0.4 * (next() - 0.5)).collect(),
         theta: controller.estimate().to_vec(),
+        filt: Vec::new(),
     };
+    let p = controller.n_params();
+    let (mut yp, mut direct) = (DMatrix::zeros(n, p), DMatrix::zeros(n, p));
+    let composite = composite.map(|(a, kappa_rel)| {
+        let y = dynamics::torque_regressor(&plant, &mut d, &x0.q, &x0.qd, &vec![0.0; n]).unwrap();
+        let scale: f64 = (0..p).map(|c| gammas[c] * y.column(c).norm_squared()).sum();
+        let kappa = kappa_rel / scale;
+        controller = SlotineLi::new(
+            plant.clone(),
+            SlotineLiConfig {
+                composite: Some(CompositeConfig {
+                    filter_bandwidth: a,
+                    kappa,
+                }),
+                ..cfg.clone()
+            },
+        )
+        .unwrap();
+        // The filters start at rest except H[Y_p] = Y_p(0) (τ_f = W π exactly).
+        controller
+            .composite_signals(&x0.q, &x0.qd, &mut yp, &mut direct)
+            .unwrap();
+        x0.filt = yp.as_slice().to_vec();
+        x0.filt.extend(std::iter::repeat(0.0).take(n * p + n));
+        (a, kappa)
+    });
     let lp = Loop {
         data: plant.data(),
         plant,
@@ -214,6 +322,12 @@ fn case(robot_index: usize, scale: f64, kd: f64, gamma: f64, seed: u64) -> (Loop
         kd,
         tau: vec![0.0; n],
         sign: 1.0,
+        composite,
+        count_prediction: true,
+        yp,
+        direct,
+        w: DMatrix::zeros(n, p),
+        e: vec![0.0; n],
     };
     (lp, x0)
 }
@@ -247,6 +361,55 @@ proptest! {
             "V(t) − V(0) + ∫ sᵀK_D s = {balance:e} (∫ = {dissipated:e})"
         );
     }
+}
+
+proptest! {
+    #![proptest_config(Config {
+        cases: 12,
+        rng_seed: RngSeed::Fixed(0xc0_4b05_17e),
+        failure_persistence: None,
+        ..Config::default()
+    })]
+
+    /// The composite law (Slotine & Li 1989): the same V never rises beyond
+    /// RK4's error and falls by ∫ sᵀK_D s + κ|e|², for random robots,
+    /// model errors, gains, filter bandwidths a = 2–30 rad/s and
+    /// κ = κ_rel / Σ Γ_c |Y_c|², κ_rel = 1–50.
+    #[test]
+    fn composite_lyapunov_never_increases(
+        robot_index in 0usize..3,
+        scale in 0.5f64..1.6,
+        kd in 2.0f64..30.0,
+        gamma in 0.01f64..1.0,
+        a in 2.0f64..30.0,
+        kappa_rel in 1.0f64..50.0,
+        seed in any::<u64>(),
+    ) {
+        let (lp, x0) = composite_case(robot_index, scale, kd, gamma, seed, Some((a, kappa_rel)));
+        let (worst, balance, dissipated, v0) = run(lp, x0, 2e-3, 400);
+        prop_assert!(worst <= 0.0, "V rose beyond integration error by {worst:e}");
+        prop_assert!(dissipated > 0.0);
+        prop_assert!(
+            balance.abs() <= 1e-3 * dissipated + 1e-9 * (1.0 + v0),
+            "V(t) − V(0) + ∫ (sᵀK_D s + κ|e|²) = {balance:e} (∫ = {dissipated:e})"
+        );
+    }
+}
+
+/// Leaving κ |e|² out of the dissipation breaks the composite balance: the
+/// prediction term really does the work the property credits it with.
+#[test]
+fn the_composite_term_dissipates() {
+    let (lp, x0) = composite_case(2, 1.5, 10.0, 0.5, 11, Some((10.0, 30.0)));
+    let (_, with, dissipated, _) = run(lp, x0, 2e-3, 200);
+    assert!(with.abs() <= 1e-3 * dissipated, "{with:e} vs {dissipated:e}");
+    let (mut lp, x0) = composite_case(2, 1.5, 10.0, 0.5, 11, Some((10.0, 30.0)));
+    lp.count_prediction = false;
+    let (_, without, tracking, _) = run(lp, x0, 2e-3, 200);
+    assert!(
+        without < -1e-2 * tracking,
+        "V fell by only ∫ sᵀK_D s: {without:e} vs {tracking:e}"
+    );
 }
 
 /// The sign of the adaptation matters: with θ̂̇ = +Γ Yᵀ s (a wrong law)
