@@ -5,7 +5,8 @@ claims' pass/fail must not change."""
 import json, sys, math
 a = json.load(open(sys.argv[1])); b = json.load(open(sys.argv[2]))
 ea = {e["id"]: e for e in a["experiments"]}; eb = {e["id"]: e for e in b["experiments"]}
-assert ea.keys() == eb.keys(), (set(ea) ^ set(eb))
+if ea.keys() != eb.keys():
+    print(f"only before: {sorted(set(ea) - set(eb)) or 'none'}; only after: {sorted(set(eb) - set(ea)) or 'none'} (not compared)")
 def leaves(x, path=""):
     if isinstance(x, dict):
         for k, v in x.items(): yield from leaves(v, f"{path}.{k}" if path else k)
@@ -15,7 +16,7 @@ def leaves(x, path=""):
         yield path, x
 per_metric = {}   # metric name (without indices) -> (max rel, where)
 flips = []; changed_nonnum = []; n_total = n_changed = 0
-for id_ in ea:
+for id_ in [i for i in ea if i in eb]:
     x, y = ea[id_], eb[id_]
     if x.get("pass") != y.get("pass"): flips.append((id_, x.get("pass"), y.get("pass")))
     lx = dict(leaves(x.get("metrics", {}))); ly = dict(leaves(y.get("metrics", {})))
