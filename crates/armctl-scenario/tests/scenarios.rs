@@ -300,12 +300,48 @@ fn slotine_li_on_a_fourier_excitation_runs_and_bad_settings_name_their_key() {
         ),
         ("base_hz = 0.25", "base_hz = -1.0", "reference"),
         ("[0.4, 0.2], [0.3, -0.2],", "[0.4, 0.2],", "reference"),
+        (
+            "initial_mass_scale = 1.5",
+            "initial_mass_scale = 1.5\n[controller.composite]\nfilter_bandwidth = 20.0\nkappa = 0.1\ntypo = 1",
+            "typo",
+        ),
+        (
+            "initial_mass_scale = 1.5",
+            "initial_mass_scale = 1.5\n[controller.composite]\nfilter_bandwidth = 0.0\nkappa = 0.1",
+            "composite.filter_bandwidth",
+        ),
+        (
+            "initial_mass_scale = 1.5",
+            "initial_mass_scale = 1.5\n[controller.composite]\nfilter_bandwidth = 20.0\nkappa = -1.0",
+            "composite.kappa",
+        ),
     ];
     for (from, to, expect) in cases {
         assert!(SLOTINE_LI.contains(from), "{from}");
         let e = err_of(&SLOTINE_LI.replacen(from, to, 1));
         assert!(e.contains(expect), "`{to}`: got `{e}`, expected `{expect}`");
     }
+}
+
+/// `[controller.composite]` makes the same kind the composite law: it runs,
+/// logs θ̂ and is named `composite_slotine_li`.
+#[test]
+fn slotine_li_with_a_composite_table_is_the_composite_law() {
+    let text = SLOTINE_LI.replacen(
+        "initial_mass_scale = 1.5",
+        "initial_mass_scale = 1.5\n[controller.composite]\nfilter_bandwidth = 20.0\nkappa = 0.1",
+        1,
+    );
+    let loaded = load_str(&text, "t.toml", Path::new(".")).unwrap();
+    let built = build(&loaded).unwrap();
+    assert_eq!(
+        armctl_control::Controller::info(&built.runner.controller).name(),
+        "composite_slotine_li"
+    );
+    let out = scenario::run(&loaded).unwrap();
+    assert_eq!(out.summary.status, RunStatus::Ok);
+    assert!(out.summary.all.rms_error_revolute_rad < 0.05);
+    assert_eq!(out.log.layout.p, 60, "θ̂ logged");
 }
 
 #[test]

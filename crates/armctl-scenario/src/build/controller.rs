@@ -353,6 +353,10 @@ fn slotine_li(
         gamma: ctl::relative_gamma(theta0.as_slice(), n, s.adaptation_rate),
         terms,
         initial: Some(theta0.as_slice().to_vec()),
+        composite: s.composite.map(|c| ctl::CompositeConfig {
+            filter_bandwidth: c.filter_bandwidth,
+            kappa: c.kappa,
+        }),
     };
     ctl::SlotineLi::new(model, cfg).map_err(at(key))
 }

@@ -400,4 +400,19 @@ pub struct SlotineLiSpec {
     /// Adapt a Coulomb-friction column per joint. Default false.
     #[serde(default)]
     pub coulomb: bool,
+    /// Composite adaptation (Slotine & Li 1989): adds the prediction error
+    /// of the filtered-torque regression. Absent: the plain law.
+    #[serde(default)]
+    pub composite: Option<CompositeSpec>,
+}
+
+/// `[controller.composite]` of `slotine_li`: θ̂̇ = −Γ (Yᵀ s + κ Wᵀ e),
+/// `armctl_control::CompositeConfig`.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CompositeSpec {
+    /// a (rad/s, > 0): the bandwidth of the torque filter a/(p + a).
+    pub filter_bandwidth: f64,
+    /// κ (≥ 0): the weight of the prediction error.
+    pub kappa: f64,
 }
