@@ -368,16 +368,7 @@ impl SlotineLi {
         yp: &mut DMatrix<f64>,
         direct: &mut DMatrix<f64>,
     ) -> Result<(), ControlError> {
-        let n = self.law.model.nv();
-        for (what, len) in [("q", q.len()), ("qd", qd.len())] {
-            if len != n {
-                return Err(ControlError::DimensionMismatch {
-                    what: what.to_string(),
-                    expected: n,
-                    got: len,
-                });
-            }
-        }
+        check_lengths(&[("q", q.len()), ("qd", qd.len())], self.law.model.nv())?;
         let law = &mut self.law;
         for (what, m) in [("yp", &*yp), ("direct", &*direct)] {
             if m.shape() != law.y.shape() {
@@ -436,16 +427,7 @@ impl SlotineLi {
                 got: w.len(),
             });
         }
-        let n = self.law.model.nv();
-        for (what, len) in [("tau_f", tau_f.len()), ("e", e.len())] {
-            if len != n {
-                return Err(ControlError::DimensionMismatch {
-                    what: what.to_string(),
-                    expected: n,
-                    got: len,
-                });
-            }
-        }
+        check_lengths(&[("tau_f", tau_f.len()), ("e", e.len())], self.law.model.nv())?;
         self.law(q, qd, r, theta, tau, theta_dot)?;
         composite::prediction_error(w, theta, tau_f, e);
         composite::add_prediction_term(w, e, kappa, &self.law.gamma, theta_dot);
@@ -513,17 +495,21 @@ impl SlotineLi {
     }
 }
 
+/// Every (name, length) is `n` long.
+fn check_lengths(items: &[(&str, usize)], n: usize) -> Result<(), ControlError> {
+    match items.iter().find(|(_, len)| *len != n) {
+        Some(&(what, got)) => Err(ControlError::DimensionMismatch {
+            what: what.to_string(),
+            expected: n,
+            got,
+        }),
+        None => Ok(()),
+    }
+}
+
 /// Lengths and finiteness of (q, q̇) and the reference's lengths.
 fn check_state(q: &[f64], qd: &[f64], r: &JointSample, n: usize) -> Result<(), ControlError> {
-    for (what, len) in [("q", q.len()), ("qd", qd.len())] {
-        if len != n {
-            return Err(ControlError::DimensionMismatch {
-                what: what.to_string(),
-                expected: n,
-                got: len,
-            });
-        }
-    }
+    check_lengths(&[("q", q.len()), ("qd", qd.len())], n)?;
     util::check_joint_sample(r, n)?;
     if let Some(joint) = (0..n).find(|&j| !(q[j].is_finite() && qd[j].is_finite())) {
         return Err(ControlError::NonFiniteMeasurement { t: f64::NAN, joint });

@@ -309,7 +309,7 @@ fn composite_case(
             .composite_signals(&x0.q, &x0.qd, &mut yp, &mut direct)
             .unwrap();
         x0.filt = yp.as_slice().to_vec();
-        x0.filt.extend(std::iter::repeat(0.0).take(n * p + n));
+        x0.filt.extend(std::iter::repeat_n(0.0, n * p + n));
         (a, kappa)
     });
     let lp = Loop {
@@ -366,7 +366,7 @@ proptest! {
 proptest! {
     #![proptest_config(Config {
         cases: 12,
-        rng_seed: RngSeed::Fixed(0xc0_4b05_17e),
+        rng_seed: RngSeed::Fixed(0x000c_04b0_517e),
         failure_persistence: None,
         ..Config::default()
     })]
