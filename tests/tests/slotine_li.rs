@@ -16,7 +16,7 @@
 use armctl_control::{relative_gamma, SlotineLi, SlotineLiConfig};
 use armctl_dynamics::{self as dynamics, robots, JointTerms, Model};
 use armctl_sim::{RigidBodyPlant, RunConfig, Runner, TrajectoryReference};
-use armctl_trajectory::excitation::FourierExcitation;
+use armctl_trajectory::FourierExcitation;
 use armctl_trajectory::JointTrajectory;
 use nalgebra::DVector;
 

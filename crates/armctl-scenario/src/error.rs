@@ -57,7 +57,7 @@ pub enum ScenarioError {
         /// The dotted key.
         key: String,
         /// The trajectory crate's error.
-        source: armctl_trajectory::excitation::ExcitationError,
+        source: armctl_trajectory::ExcitationError,
     },
     /// An inverse-kinematics solve (the start configuration) failed.
     Ik {
@@ -218,7 +218,7 @@ fn same<T>(x: T) -> T {
 rejection! {
     armctl_dynamics::ModelError => Model(Box::new),
     armctl_trajectory::TrajectoryError => Trajectory(same),
-    armctl_trajectory::excitation::ExcitationError => Excitation(same),
+    armctl_trajectory::ExcitationError => Excitation(same),
     armctl_trajectory::IkError => Ik(Box::new),
     armctl_control::ControlError => Control(same),
     armctl_sim::SimError => Sim(same),

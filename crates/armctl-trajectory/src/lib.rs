@@ -22,33 +22,39 @@
 //! Every constructor validates its input and returns a typed
 //! [`TrajectoryError`]; sampling never allocates.
 
-pub mod circle;
-pub mod compose;
-pub mod convert;
-pub mod curve;
-pub mod error;
-pub mod excitation;
-pub mod ik;
-pub mod joint;
-pub mod line;
-pub mod orientation;
+mod circle;
+mod compose;
+mod convert;
+mod curve;
+mod error;
+mod excitation;
+mod ik;
+mod joint;
+mod line;
+mod orientation;
 pub mod paper;
-pub mod polyline;
-pub mod profile;
-pub mod puma;
-pub mod sample;
-pub mod sampling;
-pub mod singularity;
+mod polyline;
+mod profile;
+mod puma;
+mod sample;
+mod sampling;
+mod singularity;
 
 pub use circle::CircleArc;
 pub use compose::{
     peak_speed, Hold, HoldJoint, JointSetpoint, Reversed, Sequence, SharedPath, Stationary, TimeScaled,
+    CONTINUITY_TOLERANCE,
 };
 pub use convert::{
-    cartesian_to_joint, ConversionOptions, ConversionReport, JointPath, LimitPolicy, OrientationMode,
+    cartesian_to_joint, ConversionOptions, ConversionReport, IkFailure, JointPath, LimitPolicy,
+    LimitViolation, OrientationMode,
 };
 pub use curve::ParametricCurve;
 pub use error::{IkError, IkErrorKind, TrajectoryError};
+pub use excitation::{
+    excitation_condition, optimise_excitation, ExcitationDesign, ExcitationError, ExcitationLimits,
+    ExcitationOptions, FourierExcitation,
+};
 pub use ik::{mid_range, IkOptions, IkSolver, IkStats, IkTarget};
 pub use joint::{QuinticJoint, QuinticSpline, TrapezoidalJoint};
 pub use line::LinePath;
@@ -58,6 +64,7 @@ pub use profile::{Progress, TimeLaw};
 pub use puma::{Elbow, PumaBranch, PumaIk, Shoulder, Wrist};
 pub use sample::{CartesianSample, CartesianTrajectory, JointSample, JointTrajectory};
 pub use sampling::{CartesianSamples, JointTable, SampleClock};
+pub use singularity::{singular_values, singular_values_along, SingularProfile, TaskRows};
 
 /// The README's example, compiled and run as a doctest.
 #[doc = include_str!("../README.md")]

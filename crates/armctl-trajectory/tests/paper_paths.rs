@@ -261,7 +261,7 @@ fn curve17_on_puma560() {
 
 #[test]
 fn singular_values_along_the_joint_path_match_the_report() {
-    use armctl_trajectory::singularity::{singular_values_along, TaskRows};
+    use armctl_trajectory::{singular_values_along, TaskRows};
     let model = common::li_han();
     let line = &paper::li_han_lines().unwrap()[2];
     let out = convert(

@@ -9,7 +9,7 @@ use crate::model::{Ctx, Outcome, RunFailure};
 use crate::scenarios::{self, float, Run};
 use armctl_dynamics::{robots, torque_regressor};
 use armctl_scenario::schema::PathSpec;
-use armctl_trajectory::excitation::FourierExcitation;
+use armctl_trajectory::FourierExcitation;
 use armctl_trajectory::JointTrajectory;
 use nalgebra::DVector;
 

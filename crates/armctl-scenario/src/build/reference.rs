@@ -514,9 +514,8 @@ fn joint_path(
             periods,
         } => {
             let q0 = joint_list("reference.q_centre", q_centre, n)?;
-            let series =
-                traj::excitation::FourierExcitation::new(*base_hz, q0, a.clone(), b.clone(), *periods)
-                    .map_err(at("reference"))?;
+            let series = traj::FourierExcitation::new(*base_hz, q0, a.clone(), b.clone(), *periods)
+                .map_err(at("reference"))?;
             let start = traj::JointTrajectory::sample_at(&series, 0.0)
                 .q
                 .as_slice()

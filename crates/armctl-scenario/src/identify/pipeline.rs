@@ -14,9 +14,7 @@ use armctl_estimation::identification::{
     BaseParameterOptions, BaseParameters, IdentificationData, IdentificationError, LeastSquaresOptions,
     LsEstimate, PhysicalEstimate, PhysicalOptions, Weighting, ZeroPhaseLowPass,
 };
-use armctl_trajectory::excitation::{
-    optimise_excitation, ExcitationDesign, ExcitationLimits, ExcitationOptions,
-};
+use armctl_trajectory::{optimise_excitation, ExcitationDesign, ExcitationLimits, ExcitationOptions};
 use nalgebra::{DMatrix, DVector};
 
 /// One base parameter: truth, estimate, σ.

@@ -50,7 +50,7 @@ pub struct IdentifySpec {
 
 /// `[excitation]`: a finite Fourier series per joint, optimised for the
 /// condition number of the base regressor
-/// (`armctl_trajectory::excitation::optimise_excitation`).
+/// (`armctl_trajectory::optimise_excitation`).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExcitationSpec {

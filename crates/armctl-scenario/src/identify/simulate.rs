@@ -17,7 +17,7 @@ use crate::{Builder, Loaded};
 use armctl_dynamics::Model;
 use armctl_rng::Rng;
 use armctl_sim::{Observer, Plant};
-use armctl_trajectory::excitation::FourierExcitation;
+use armctl_trajectory::FourierExcitation;
 use armctl_trajectory::JointTrajectory;
 use std::path::Path;
 

@@ -212,7 +212,7 @@ pub enum PathSpec {
         duration_s: f64,
     },
     /// A periodic finite Fourier series per joint, the excitation of
-    /// identification (`armctl_trajectory::excitation::FourierExcitation`):
+    /// identification (`armctl_trajectory::FourierExcitation`):
     /// q_j(t) = q₀_j + Σ_l a_jl/(ω l) sin(ω l t) − b_jl/(ω l) cos(ω l t),
     /// ω = 2π `base_hz`; coefficients used as given.
     JointFourier {
