@@ -202,17 +202,7 @@ impl ModelBuilder {
                 &j.placement.translation.vector,
                 &j.joint_type,
             );
-            let mut joint = JointModel {
-                parent,
-                prismatic: j.joint_type.is_prismatic(),
-                axis: c.axis,
-                sign: c.sign,
-                offset: c.offset,
-                trans: c.trans,
-                inertia: BodyInertia::ZERO,
-                body: BodyInertia::ZERO,
-                frame_rot: c.frame_rot,
-            };
+            let mut joint = c.massless_joint(parent, j.joint_type.is_prismatic());
             joint.set_model_inertia(bi);
             jm.push(joint);
         }

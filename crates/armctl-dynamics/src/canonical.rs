@@ -25,8 +25,9 @@
 
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
-use crate::joint::{Axis, FrameRot};
+use crate::joint::{Axis, FrameRot, JointModel};
 use crate::model::JointType;
+use crate::spatial::BodyInertia;
 
 /// Largest entry deviation snapped to 0 or ±1.
 pub(crate) const SNAP: f64 = 1e-14;
@@ -41,6 +42,24 @@ pub(crate) struct Canonical {
     pub trans: Vector3<f64>,
     /// `Q` (None = identity).
     pub frame_rot: Option<FrameRot>,
+}
+
+impl Canonical {
+    /// The joint this canonical form describes, under `parent`, with no
+    /// inertia yet (the builder sets it with `set_model_inertia`).
+    pub(crate) fn massless_joint(&self, parent: usize, prismatic: bool) -> JointModel {
+        JointModel {
+            parent,
+            prismatic,
+            axis: self.axis,
+            sign: self.sign,
+            offset: self.offset,
+            trans: self.trans,
+            inertia: BodyInertia::ZERO,
+            body: BodyInertia::ZERO,
+            frame_rot: self.frame_rot,
+        }
+    }
 }
 
 /// `x` rounded to 0 or ±1 if within [`SNAP`].
@@ -182,25 +201,14 @@ pub(crate) fn canonicalise(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::joint::{with_joint, JointModel, JointOps};
-    use crate::spatial::BodyInertia;
+    use crate::joint::{with_joint, JointOps};
     use nalgebra::{Rotation3, Unit};
 
     /// Parent-internal ← child-internal rotation of the canonical joint
     /// equals `Q_pᵀ · P · R_a(q) · Q` of the model.
     fn check(parent_q: &Matrix3<f64>, placement: &Matrix3<f64>, jt: JointType) -> Canonical {
         let c = canonicalise(parent_q, placement, &Vector3::new(0.1, -0.2, 0.3), &jt);
-        let jm = JointModel {
-            parent: 0,
-            prismatic: jt.is_prismatic(),
-            axis: c.axis,
-            sign: c.sign,
-            offset: c.offset,
-            trans: c.trans,
-            inertia: BodyInertia::ZERO,
-            body: BodyInertia::ZERO,
-            frame_rot: c.frame_rot,
-        };
+        let jm = c.massless_joint(0, jt.is_prismatic());
         let q_child = c.frame_rot.map_or(Matrix3::identity(), |f| f.q);
         for q in [-2.9, -0.4, 0.0, 0.7, 3.1] {
             let joint = if jt.is_prismatic() {
